@@ -1,0 +1,3 @@
+//! poise-saddle: the bipedal saddle space (Tiseo, Veluvolu & Ang 2018).
+#![no_std]
+#![forbid(unsafe_code)]
