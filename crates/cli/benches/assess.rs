@@ -1,0 +1,2 @@
+//! Placeholder until the assess bench lands.
+fn main() {}
