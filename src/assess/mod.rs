@@ -1,0 +1,201 @@
+//! The per-sample assessment: [`Assessor::assess`] turns a [`Sample`] into a
+//! [`Verdict`].
+
+mod classify;
+mod polygon;
+mod settings;
+mod step;
+mod validate;
+
+pub use settings::AssessorSettings;
+
+use nalgebra::{Vector2, Vector3};
+use poise_saddle::{SaddleInput, SaddleSpace, SaddleState};
+
+use crate::Side;
+use crate::error::SettingsError;
+use crate::sample::{Contact, Sample, side_index};
+use crate::subject::Subject;
+use crate::verdict::{Input, Reason, Verdict};
+
+/// The balance assessor: validated settings and subject, plus the little state a stream
+/// needs (previous time and CoM, last measured step width). No heap; `Copy`.
+///
+/// Call order: [`Assessor::new`] once, then [`Assessor::assess`] once per sample in
+/// time order (a sample whose time does not increase is rejected as invalid-input and
+/// leaves the state unchanged), [`Assessor::reset`] between trials.
+#[derive(Clone, Copy, Debug)]
+pub struct Assessor {
+    settings: AssessorSettings,
+    subject: Subject,
+    space: SaddleSpace,
+    last_t: Option<f64>,
+    last_com: Option<(f64, Vector3<f64>)>,
+    step_width: f64,
+}
+
+impl Assessor {
+    /// Validates `settings` and `subject`.
+    ///
+    /// # Errors
+    /// The first invalid field of either.
+    pub fn new(settings: AssessorSettings, subject: Subject) -> Result<Self, SettingsError> {
+        settings.validate()?;
+        subject.validate()?;
+        let mut saddle = settings.saddle;
+        saddle.heel_to_cop = subject.heel_to_cop;
+        let space = SaddleSpace::new(saddle)?;
+        Ok(Self {
+            settings,
+            subject,
+            space,
+            last_t: None,
+            last_com: None,
+            step_width: settings.default_step_width,
+        })
+    }
+
+    /// The settings in use.
+    #[must_use]
+    pub fn settings(&self) -> &AssessorSettings {
+        &self.settings
+    }
+
+    /// The subject in use.
+    #[must_use]
+    pub fn subject(&self) -> &Subject {
+        &self.subject
+    }
+
+    /// Forgets the stream state (previous sample, measured step width).
+    pub fn reset(&mut self) {
+        self.last_t = None;
+        self.last_com = None;
+        self.step_width = self.settings.default_step_width;
+    }
+
+    /// Assesses one sample. Never panics, never allocates; unusable input gives an
+    /// invalid-input verdict whose reason names the problem.
+    #[must_use]
+    pub fn assess(&mut self, s: &Sample) -> Verdict {
+        if !s.t.is_finite() {
+            return Verdict::invalid(s.t, Reason::NotFinite(Input::Time));
+        }
+        if let Some(prev) = self.last_t
+            && s.t <= prev
+        {
+            return Verdict::invalid(s.t, Reason::TimeNotIncreasing);
+        }
+        self.last_t = Some(s.t);
+        let mut v = match self.evaluate(s) {
+            Ok(v) => v,
+            Err(reason) => Verdict::invalid(s.t, reason),
+        };
+        v.substitutions = s.substitutions;
+        v.missing = s.missing;
+        v
+    }
+
+    fn evaluate(&mut self, s: &Sample) -> Result<Verdict, Reason> {
+        if let Some(role) = s.missing.first() {
+            return Err(Reason::MissingMarker(role));
+        }
+        validate::sample(s, self.settings.max_speed)?;
+        let velocity = self.velocity(s)?;
+        let left = s.feet[0].cop.xy();
+        let right = s.feet[1].cop.xy();
+        if (left - right).norm() < self.settings.feet_together {
+            return Err(Reason::FeetTogether);
+        }
+        let input = SaddleInput {
+            left,
+            right,
+            h_left: self.leg_length(s, Side::Left),
+            h_right: self.leg_length(s, Side::Right),
+            com: s.com,
+            com_velocity: velocity,
+            mass: self.subject.mass,
+        };
+        let state = self
+            .space
+            .evaluate(&input)
+            .map_err(validate::saddle_reason)?;
+        let phase = s.phase();
+        if phase == crate::SupportPhase::Double {
+            let w = crate::math::abs(left.y - right.y);
+            if w.is_finite() && w > self.settings.feet_together {
+                self.step_width = w;
+            }
+        }
+        let mut v = Verdict::invalid(s.t, Reason::XcomInside);
+        fill_saddle(&mut v, &state);
+        v.phase = phase;
+        for side in [Side::Left, Side::Right] {
+            let i = side_index(side);
+            let sign = if side == Side::Left { 1.0 } else { -1.0 };
+            if let (Some(m), Some(f)) = (v.mos_ml.get_mut(i), s.feet.get(i)) {
+                *m = sign * (f.cop.y - state.xcom.y);
+            }
+        }
+        classify::finish(self, s, &state, velocity, &mut v);
+        Ok(v)
+    }
+
+    /// CoM velocity: the sample's, else a backward difference with the previous sample.
+    fn velocity(&mut self, s: &Sample) -> Result<Vector3<f64>, Reason> {
+        let prev = self.last_com.replace((s.t, s.com));
+        match (s.com_velocity, prev) {
+            (Some(v), _) => Ok(v),
+            (None, Some((t0, c0))) if s.t > t0 => Ok((s.com - c0) / (s.t - t0)),
+            _ => Err(Reason::NoVelocity),
+        }
+    }
+
+    /// Pendulum length of `side`: h_iF0, extended by eq. 8 during heel contact.
+    fn leg_length(&self, s: &Sample, side: Side) -> f64 {
+        let base = self.subject.leg_length(side);
+        let Some(f) = s.feet.get(side_index(side)) else {
+            return base;
+        };
+        if self.settings.heel_strike_extension && f.contact == Contact::Heel && f.pitch.is_finite()
+        {
+            poise_saddle::heel_strike_leg_length(base, self.subject.heel_to_cop, f.pitch.max(0.0))
+                .unwrap_or(base)
+        } else {
+            base
+        }
+    }
+
+    pub(crate) fn max_step_length(&self) -> f64 {
+        self.settings.max_step_per_height * self.subject.height
+    }
+
+    pub(crate) fn space(&self) -> &SaddleSpace {
+        &self.space
+    }
+
+    pub(crate) fn step_width(&self) -> f64 {
+        self.step_width
+    }
+}
+
+fn arr(v: Vector2<f64>) -> [f64; 2] {
+    [v.x, v.y]
+}
+
+fn fill_saddle(v: &mut Verdict, st: &SaddleState) {
+    v.saddle_point = arr(st.frame.origin);
+    v.saddle_heading = st.frame.lambda;
+    v.cop_distance = st.frame.cop_distance;
+    v.com_ss = [st.com_ss.x, st.com_ss.y];
+    v.com_velocity_ss = [st.com_velocity_ss.x, st.com_velocity_ss.y];
+    v.xcom = arr(st.xcom);
+    v.xcom_ss = arr(st.xcom_ss);
+    v.omega0 = st.omega0;
+    if let poise_saddle::PotentialStatus::Supported(p) = st.potential {
+        v.potential_energy = p.energy;
+        v.model_com_height = p.h_com;
+    }
+    v.com_margin = st.com_margin.distance;
+    v.xcom_margin = st.xcom_margin.distance;
+}

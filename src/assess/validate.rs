@@ -1,0 +1,78 @@
+//! Input checks: which required input is missing or not finite.
+
+use nalgebra::Vector3;
+use poise_saddle::{Quantity, SaddleError};
+
+use crate::sample::Sample;
+use crate::verdict::{Input, Reason};
+
+fn finite3(v: &Vector3<f64>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// Checks the parts of `s` every assessment needs.
+pub(super) fn sample(s: &Sample, max_speed: f64) -> Result<(), Reason> {
+    if !finite3(&s.com) {
+        return Err(Reason::NotFinite(Input::ComPosition));
+    }
+    if s.com.z <= 0.0 {
+        return Err(Reason::OutOfRange(Input::ComPosition));
+    }
+    if let Some(v) = s.com_velocity {
+        if !finite3(&v) {
+            return Err(Reason::NotFinite(Input::ComVelocity));
+        }
+        if v.norm() > max_speed {
+            return Err(Reason::OutOfRange(Input::ComVelocity));
+        }
+    }
+    if let Some(a) = s.com_acceleration
+        && !finite3(&a)
+    {
+        return Err(Reason::NotFinite(Input::ComAcceleration));
+    }
+    if !finite3(&s.feet[0].cop) {
+        return Err(Reason::NotFinite(Input::LeftCop));
+    }
+    if !finite3(&s.feet[1].cop) {
+        return Err(Reason::NotFinite(Input::RightCop));
+    }
+    for f in &s.feet {
+        for p in [f.heel, f.mt1, f.mt5, f.toe].into_iter().flatten() {
+            if !finite3(&p) {
+                return Err(Reason::NotFinite(Input::FootPoint));
+            }
+        }
+    }
+    if let Some(c) = s.cop
+        && !(c.x.is_finite() && c.y.is_finite())
+    {
+        return Err(Reason::NotFinite(Input::MeasuredCop));
+    }
+    for p in s.plates.iter().flatten() {
+        if !finite3(&p.force) {
+            return Err(Reason::NotFinite(Input::MeasuredCop));
+        }
+    }
+    Ok(())
+}
+
+fn input_of(q: Quantity) -> Input {
+    match q {
+        Quantity::LeftCop => Input::LeftCop,
+        Quantity::RightCop => Input::RightCop,
+        Quantity::ComVelocity => Input::ComVelocity,
+        _ => Input::ComPosition,
+    }
+}
+
+/// The reason for a saddle-space error (the inputs were checked before, so this is
+/// about ranges).
+pub(super) fn saddle_reason(e: SaddleError) -> Reason {
+    match e {
+        SaddleError::FeetTogether { .. } => Reason::FeetTogether,
+        SaddleError::NonFinite(q) => Reason::NotFinite(input_of(q)),
+        SaddleError::NonPositive(q) | SaddleError::OutOfRange(q) => Reason::OutOfRange(input_of(q)),
+        _ => Reason::OutOfRange(Input::ComPosition),
+    }
+}
