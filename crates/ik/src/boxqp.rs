@@ -1,0 +1,212 @@
+//! A bounded, fixed-size box-constrained QP: min ½ xᵀHx − gᵀx s.t. lo ≤ x ≤ hi, H
+//! symmetric positive definite, by a primal active-set method (Nocedal & Wright 2006,
+//! Algorithm 16.3, specialised to bounds) with an in-place Cholesky on the masked
+//! system. No allocation; the iteration count is capped, and the iterate is feasible
+//! after every iteration, so a capped run still returns a step inside the box.
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Outcome of a box QP.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoxQpReport {
+    /// Linear solves performed.
+    pub iterations: u32,
+    /// Bounds active at the solution.
+    pub active: u32,
+    /// True when the KKT conditions hold (false: iteration cap hit, iterate still feasible).
+    pub converged: bool,
+    /// Smallest Cholesky pivot of the first (unconstrained) factorisation: a cheap
+    /// measure of how close H is to singular.
+    pub min_pivot: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Bound {
+    Free,
+    Lower,
+    Upper,
+    Fixed,
+}
+
+/// Solves `m y = b` in place by Cholesky (m is overwritten by L). Returns the smallest
+/// pivot L_ii², or None if a pivot is not positive (m not positive definite).
+pub(crate) fn cholesky_solve<const N: usize>(
+    m: &mut SMatrix<f64, N, N>,
+    b: &mut SVector<f64, N>,
+) -> Option<f64> {
+    let mut min_pivot = f64::INFINITY;
+    for j in 0..N {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= m[(j, k)] * m[(j, k)];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        min_pivot = min_pivot.min(d);
+        let l = crate::math::sqrt(d);
+        m[(j, j)] = l;
+        for i in (j + 1)..N {
+            let mut s = m[(i, j)];
+            for k in 0..j {
+                s -= m[(i, k)] * m[(j, k)];
+            }
+            m[(i, j)] = s / l;
+        }
+    }
+    for i in 0..N {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= m[(i, k)] * b[k];
+        }
+        b[i] = s / m[(i, i)];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..N {
+            s -= m[(k, i)] * b[k];
+        }
+        b[i] = s / m[(i, i)];
+    }
+    Some(min_pivot)
+}
+
+/// Solves H y = g with the variables in `state` ≠ Free held at `x`.
+fn reduced_solve<const N: usize>(
+    h: &SMatrix<f64, N, N>,
+    g: &SVector<f64, N>,
+    x: &SVector<f64, N>,
+    state: &[Bound; N],
+) -> Option<(SVector<f64, N>, f64)> {
+    let mut m = *h;
+    let mut b = *g;
+    for i in 0..N {
+        if state[i] != Bound::Free {
+            for r in 0..N {
+                if state[r] == Bound::Free {
+                    b[r] -= h[(r, i)] * x[i];
+                }
+                m[(r, i)] = 0.0;
+                m[(i, r)] = 0.0;
+            }
+            m[(i, i)] = 1.0;
+            b[i] = x[i];
+        }
+    }
+    let p = cholesky_solve(&mut m, &mut b)?;
+    Some((b, p))
+}
+
+/// min ½ xᵀHx − gᵀx subject to lo ≤ x ≤ hi (requires lo ≤ hi; an entry with lo = hi is
+/// fixed). Writes the minimiser into `x`. `max_iterations` caps the linear solves. If H
+/// is not positive definite (NaN, indefinite) `x` is the clamped zero vector and
+/// `converged` is false.
+pub fn solve_box_qp<const N: usize>(
+    h: &SMatrix<f64, N, N>,
+    g: &SVector<f64, N>,
+    lo: &SVector<f64, N>,
+    hi: &SVector<f64, N>,
+    max_iterations: u32,
+    x: &mut SVector<f64, N>,
+) -> BoxQpReport {
+    let mut state = [Bound::Free; N];
+    for i in 0..N {
+        if lo[i] >= hi[i] {
+            state[i] = Bound::Fixed;
+        }
+        x[i] = 0.0f64.clamp(lo[i], hi[i]);
+    }
+    let Some((y, min_pivot)) = reduced_solve(h, g, x, &state) else {
+        return BoxQpReport {
+            iterations: 1,
+            active: 0,
+            converged: false,
+            min_pivot: 0.0,
+        };
+    };
+    // Start from the clamped unconstrained minimiser; the clamped entries are active.
+    for i in 0..N {
+        if state[i] == Bound::Free {
+            if y[i] < lo[i] {
+                x[i] = lo[i];
+                state[i] = Bound::Lower;
+            } else if y[i] > hi[i] {
+                x[i] = hi[i];
+                state[i] = Bound::Upper;
+            } else {
+                x[i] = y[i];
+            }
+        }
+    }
+    let scale = 1.0 + g.amax();
+    let mut iterations = 1;
+    let mut converged = state
+        .iter()
+        .all(|s| matches!(s, Bound::Free | Bound::Fixed));
+    while !converged && iterations < max_iterations {
+        iterations += 1;
+        let Some((y, _)) = reduced_solve(h, g, x, &state) else {
+            break;
+        };
+        // Longest feasible step toward y; the first bound hit becomes active.
+        let mut alpha = 1.0;
+        let mut block = None;
+        for i in 0..N {
+            if state[i] != Bound::Free {
+                continue;
+            }
+            let d = y[i] - x[i];
+            if y[i] < lo[i] && d < 0.0 {
+                let a = (lo[i] - x[i]) / d;
+                if a < alpha {
+                    alpha = a;
+                    block = Some((i, Bound::Lower));
+                }
+            } else if y[i] > hi[i] && d > 0.0 {
+                let a = (hi[i] - x[i]) / d;
+                if a < alpha {
+                    alpha = a;
+                    block = Some((i, Bound::Upper));
+                }
+            }
+        }
+        let alpha = alpha.max(0.0);
+        for i in 0..N {
+            if state[i] == Bound::Free {
+                x[i] = (x[i] + alpha * (y[i] - x[i])).clamp(lo[i], hi[i]);
+            }
+        }
+        if let Some((i, b)) = block {
+            state[i] = b;
+            x[i] = if b == Bound::Lower { lo[i] } else { hi[i] };
+            continue;
+        }
+        // Sub-problem optimum reached: release the bound with the most negative multiplier.
+        let grad = h * *x - g;
+        let mut worst = -1e-10 * scale;
+        let mut release = None;
+        for i in 0..N {
+            let mu = match state[i] {
+                Bound::Lower => grad[i],
+                Bound::Upper => -grad[i],
+                _ => continue,
+            };
+            if mu < worst {
+                worst = mu;
+                release = Some(i);
+            }
+        }
+        match release {
+            Some(i) => state[i] = Bound::Free,
+            None => converged = true,
+        }
+    }
+    let active = state.iter().filter(|s| **s != Bound::Free).count() as u32;
+    BoxQpReport {
+        iterations,
+        active,
+        converged,
+        min_pivot,
+    }
+}

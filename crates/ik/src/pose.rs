@@ -1,0 +1,153 @@
+//! Rigid transforms as rotation matrix + translation (homogeneous transforms, thesis
+//! eq. 8.28), and rotations about the canonical axes.
+
+use nalgebra::{Matrix3, Matrix4, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::math;
+
+/// A rigid transform `p_parent = rotation · p_child + translation` (thesis eq. 8.28:
+/// p0 = d(0→1) + R(0→1) p1). Translation in metres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Rotation of the child frame in the parent frame (orthonormal, det +1).
+    pub rotation: Matrix3<f64>,
+    /// Origin of the child frame in the parent frame, m.
+    pub translation: Vector3<f64>,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl Pose {
+    /// The identity transform.
+    pub const IDENTITY: Self = Self {
+        rotation: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        translation: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    /// A pure translation, m.
+    #[must_use]
+    pub fn from_translation(t: Vector3<f64>) -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            translation: t,
+        }
+    }
+
+    /// Composition `self ∘ other` (T(0→2) = T(0→1) T(1→2)).
+    #[must_use]
+    #[inline]
+    pub fn compose(&self, other: &Self) -> Self {
+        Self {
+            rotation: self.rotation * other.rotation,
+            translation: self.translation + self.rotation * other.translation,
+        }
+    }
+
+    /// The inverse transform (Rᵀ, −Rᵀ t).
+    #[must_use]
+    #[inline]
+    pub fn inverse(&self) -> Self {
+        let rt = self.rotation.transpose();
+        Self {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
+    }
+
+    /// Maps a point from the child frame to the parent frame, m.
+    #[must_use]
+    #[inline]
+    pub fn transform_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rotation * p + self.translation
+    }
+
+    /// The 4×4 homogeneous matrix.
+    #[must_use]
+    pub fn to_homogeneous(&self) -> Matrix4<f64> {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.translation);
+        m
+    }
+
+    /// From a 4×4 homogeneous matrix (the last row is not checked).
+    #[must_use]
+    pub fn from_homogeneous(m: &Matrix4<f64>) -> Self {
+        Self {
+            rotation: m.fixed_view::<3, 3>(0, 0).into_owned(),
+            translation: m.fixed_view::<3, 1>(0, 3).into_owned(),
+        }
+    }
+
+    /// True when every entry is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.rotation.iter().all(|v| v.is_finite())
+            && self.translation.iter().all(|v| v.is_finite())
+    }
+}
+
+/// A canonical rotation axis of a revolute joint (in the joint's own frame).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Axis {
+    /// Roll, about x.
+    X,
+    /// Pitch, about y.
+    Y,
+    /// Yaw, about z.
+    Z,
+}
+
+impl Axis {
+    /// The unit vector of the axis.
+    #[must_use]
+    pub fn unit(self) -> Vector3<f64> {
+        match self {
+            Self::X => Vector3::x(),
+            Self::Y => Vector3::y(),
+            Self::Z => Vector3::z(),
+        }
+    }
+
+    /// Rotation matrix by `angle` (rad, right-hand rule) about this axis.
+    #[must_use]
+    #[inline]
+    pub fn rotation(self, angle: f64) -> Matrix3<f64> {
+        let (s, c) = math::sin_cos(angle);
+        match self {
+            Self::X => Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+            Self::Y => Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+            Self::Z => Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+        }
+    }
+
+    /// `m · rotation(angle)` without a general 3×3 product: only two columns change.
+    #[must_use]
+    #[inline]
+    pub fn post_rotate(self, m: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
+        let (s, c) = math::sin_cos(angle);
+        let (i, j) = match self {
+            Self::X => (1, 2),
+            Self::Y => (2, 0),
+            Self::Z => (0, 1),
+        };
+        let ci = m.column(i).into_owned();
+        let cj = m.column(j).into_owned();
+        let mut out = *m;
+        out.set_column(i, &(ci * c + cj * s));
+        out.set_column(j, &(cj * c - ci * s));
+        out
+    }
+}
+
+/// ZYX (yaw–pitch–roll) rotation R = Rz(yaw) Ry(pitch) Rx(roll), angles in rad; the
+/// convention of the thesis's Algorithm 1 and eq. 8.29.
+#[must_use]
+pub fn rotation_zyx(yaw: f64, pitch: f64, roll: f64) -> Matrix3<f64> {
+    Axis::Z.rotation(yaw) * Axis::Y.rotation(pitch) * Axis::X.rotation(roll)
+}

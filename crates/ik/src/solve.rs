@@ -1,0 +1,360 @@
+//! The weighted least-squares IK step (eq. 8.38–8.39) with the PI correction of the
+//! reference velocities (eq. 8.40), joint position/velocity bounds, and the integration
+//! of θ̇.
+//!
+//! Per call, in this order:
+//! 1. x = K(θ) and J_A(θ) ([`crate::forward`], [`crate::jacobian_into`]);
+//! 2. e = x_ref − x, ∫e += e·dt (clamped), v = ẋ_ref + G e + G_i ∫e (eq. 8.40; ruling:
+//!    the correction is added to the sample's feed-forward ẋ_ref, not accumulated into
+//!    ẋ_ref(s+1) recursively as the printed form reads, which would turn the P term into
+//!    an integral and the I term into a double integral);
+//! 3. θ̇ = argmin ‖W^½(J θ̇ − v)‖² + λ²‖θ̇‖² subject to the velocity box that keeps θ + θ̇ dt
+//!    inside the position limits and |θ̇| ≤ v_max (eq. 8.39 when no bound is active and
+//!    λ² → 0), solved by [`crate::solve_box_qp`];
+//! 4. θ ← θ + θ̇ dt.
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+use crate::boxqp::{BoxQpReport, solve_box_qp};
+use crate::floating::{DOF, FloatingState, JointVector, leg_joint_of};
+use crate::jacobian::{Jacobian, TASKS, TaskVector, jacobian_into, task, task_error, task_vector};
+use crate::{Biped, IkError, IkSettings, JointLimit, Support};
+
+/// The reference of one sample: x_ref and ẋ_ref (eq. 8.40), in [`task`] order.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskReference {
+    /// x_ref: angles rad, positions m.
+    pub x: TaskVector,
+    /// ẋ_ref: rad/s, m/s.
+    pub xdot: TaskVector,
+}
+
+impl TaskReference {
+    /// A fixed target (ẋ_ref = 0).
+    #[must_use]
+    pub fn hold(x: TaskVector) -> Self {
+        Self {
+            x,
+            xdot: TaskVector::zeros(),
+        }
+    }
+}
+
+/// The most important thing that happened in a step (see [`StepReport::flags`] for all).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum StepStatus {
+    /// Unconstrained weighted LS step, no bound active.
+    Tracking,
+    /// One or more joint bounds shaped the step (target beyond reach or too fast).
+    LimitsActive,
+    /// The posture is near-singular: the damping dominates some direction.
+    NearSingular,
+    /// A tracked frame is at the ZYX gimbal lock (pitch ±90°); rates are clamped.
+    GimbalLock,
+    /// Some joint started outside its position limits; it is driven back at full speed.
+    OutsideLimits,
+    /// The bounded QP hit its iteration cap; the step is feasible but not optimal.
+    IterationLimit,
+    /// Non-finite reference, state or dt: no step was taken.
+    InvalidInput,
+}
+
+/// Every condition seen in a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct StepFlags {
+    /// Some bound was active.
+    pub limits_active: bool,
+    /// Near-singular posture.
+    pub near_singular: bool,
+    /// Gimbal lock of a tracked frame.
+    pub gimbal_lock: bool,
+    /// Some joint was outside its position limits at the start of the step.
+    pub outside_limits: bool,
+    /// QP iteration cap hit.
+    pub iteration_limit: bool,
+}
+
+/// Result of one IK step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// The main status.
+    pub status: StepStatus,
+    /// All conditions.
+    pub flags: StepFlags,
+    /// Tracking error e = x_ref − x *before* the step (angles wrapped), task units.
+    pub error: TaskVector,
+    /// The joint velocity applied, rad/s.
+    pub theta_dot: JointVector,
+    /// The bounded QP's report.
+    pub qp: BoxQpReport,
+}
+
+impl StepReport {
+    /// Largest |e_i| over the rows with non-zero weight, task units.
+    #[must_use]
+    pub fn max_error(&self, settings: &IkSettings) -> f64 {
+        self.error
+            .iter()
+            .zip(settings.weights)
+            .filter(|(_, w)| *w > 0.0)
+            .fold(0.0, |m, (e, _)| m.max(e.abs()))
+    }
+}
+
+/// The limit of θ index `j` in the current support model.
+#[must_use]
+pub fn limit_of(biped: &Biped, support: Support, j: usize) -> JointLimit {
+    match leg_joint_of(support, j) {
+        Some((side, k)) => biped.limits.leg(side).to_array()[k.min(6)],
+        None => biped.limits.support[j.min(2)],
+    }
+}
+
+/// The weighted IK with PI correction; holds the integral of the error and the work
+/// matrices (no allocation, ~3 KB).
+#[derive(Clone, Debug)]
+pub struct IkSolver {
+    /// Settings (validated in [`IkSolver::new`]).
+    settings: IkSettings,
+    /// ∫ e dt, task units × s.
+    integral: TaskVector,
+    jac: Jacobian,
+}
+
+/// The normal equations of one step: H = JᵀWJ + λ²I, g = JᵀW v, and the velocity box.
+#[derive(Clone, Copy, Debug)]
+pub struct NormalEquations {
+    /// H, 15 × 15.
+    pub h: SMatrix<f64, DOF, DOF>,
+    /// g, 15.
+    pub g: SVector<f64, DOF>,
+    /// Lower velocity bounds, rad/s.
+    pub lo: SVector<f64, DOF>,
+    /// Upper velocity bounds, rad/s.
+    pub hi: SVector<f64, DOF>,
+}
+
+impl IkSolver {
+    /// A solver with validated settings and a zero integral.
+    pub fn new(settings: IkSettings) -> Result<Self, IkError> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            integral: TaskVector::zeros(),
+            jac: Jacobian::zeros(),
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &IkSettings {
+        &self.settings
+    }
+
+    /// The integral ∫e dt of eq. 8.40.
+    #[must_use]
+    pub fn integral(&self) -> &TaskVector {
+        &self.integral
+    }
+
+    /// Zeroes the integral.
+    pub fn reset(&mut self) {
+        self.integral = TaskVector::zeros();
+    }
+
+    /// Call after [`FloatingState::rebase`] when the stance leg swapped: the F1/F2 angle
+    /// integrals and the knee integrals swap with the legs; the new swing-foot position
+    /// integral starts at zero (the stance foot had no position row).
+    pub fn on_support_change(&mut self, old: Support, new: Support) {
+        if old.side == new.side {
+            return;
+        }
+        let i = &mut self.integral;
+        for r in 0..3 {
+            i.swap_rows(task::F1_ANGLES + r, task::F2_ANGLES + r);
+            i[task::F2_POSITION + r] = 0.0;
+        }
+        i.swap_rows(task::KNEE1, task::KNEE2);
+    }
+
+    /// Builds the normal equations and the PI-corrected velocity (steps 1–2 and the
+    /// set-up of step 3 of the module docs); updates the integral. Returns the error,
+    /// gimbal flag and outside-limits flag.
+    pub fn normal_equations(
+        &mut self,
+        biped: &Biped,
+        state: &FloatingState,
+        reference: &TaskReference,
+        dt: f64,
+    ) -> (NormalEquations, TaskVector, bool, bool) {
+        let k = state.kinematics(biped);
+        let (x, gimbal) = task_vector(state, &k);
+        jacobian_into(&k, &x, &mut self.jac);
+        let e = task_error(&reference.x, &x);
+        let s = &self.settings;
+        let mut v = reference.xdot;
+        for r in 0..TASKS {
+            let lim = s.integral_limit;
+            self.integral[r] = (self.integral[r] + e[r] * dt).clamp(-lim, lim);
+            v[r] += s.gain_p[r] * e[r] + s.gain_i[r] * self.integral[r];
+        }
+        // H = Jᵀ W J + λ² I and g = Jᵀ W v, using the symmetry of H.
+        let mut wj = self.jac;
+        for r in 0..TASKS {
+            let w = s.weights[r];
+            for c in 0..DOF {
+                wj[(r, c)] *= w;
+            }
+        }
+        let mut h: SMatrix<f64, DOF, DOF> = self.jac.tr_mul(&wj);
+        for d in 0..DOF {
+            h[(d, d)] += s.damping;
+        }
+        let g = wj.tr_mul(&v);
+        let mut lo = SVector::<f64, DOF>::zeros();
+        let mut hi = SVector::<f64, DOF>::zeros();
+        let mut outside = false;
+        for j in 0..DOF {
+            let l = limit_of(biped, state.support, j);
+            let q = state.theta[j];
+            outside |= q < l.lower || q > l.upper;
+            let (a, b) = l.velocity_box(q, dt);
+            lo[j] = a;
+            hi[j] = b;
+        }
+        (NormalEquations { h, g, lo, hi }, e, gimbal, outside)
+    }
+
+    /// One IK step of length `dt` (s), updating `state.theta` in place. Never fails: bad
+    /// input gives [`StepStatus::InvalidInput`] and no motion; unreachable targets,
+    /// singular postures and a start outside the limits give the best bounded step and
+    /// a status. Position limits: a joint inside its limits stays inside; one outside
+    /// moves toward them at its speed bound.
+    pub fn step(
+        &mut self,
+        biped: &Biped,
+        state: &mut FloatingState,
+        reference: &TaskReference,
+        dt: f64,
+    ) -> StepReport {
+        self.step_with(biped, state, reference, dt, |n, max_it, x| {
+            solve_box_qp(&n.h, &n.g, &n.lo, &n.hi, max_it, x)
+        })
+    }
+
+    /// [`Self::step`] with another bounded solver for step 3 (e.g. the clarabel QP).
+    pub fn step_with(
+        &mut self,
+        biped: &Biped,
+        state: &mut FloatingState,
+        reference: &TaskReference,
+        dt: f64,
+        solve: impl FnOnce(&NormalEquations, u32, &mut JointVector) -> BoxQpReport,
+    ) -> StepReport {
+        let finite = reference
+            .x
+            .iter()
+            .chain(reference.xdot.iter())
+            .chain(state.theta.iter())
+            .all(|v| v.is_finite())
+            && state.anchor.iter().all(|v| v.is_finite())
+            && dt.is_finite()
+            && dt > 0.0;
+        let zero_qp = BoxQpReport {
+            iterations: 0,
+            active: 0,
+            converged: false,
+            min_pivot: 0.0,
+        };
+        if !finite {
+            return StepReport {
+                status: StepStatus::InvalidInput,
+                flags: StepFlags::default(),
+                error: TaskVector::zeros(),
+                theta_dot: JointVector::zeros(),
+                qp: zero_qp,
+            };
+        }
+        let (n, error, gimbal, outside) = self.normal_equations(biped, state, reference, dt);
+        let mut theta_dot = JointVector::zeros();
+        let qp = solve(&n, self.settings.max_qp_iterations, &mut theta_dot);
+        let mut flags = StepFlags {
+            limits_active: qp.active > 0,
+            near_singular: qp.min_pivot < self.settings.singular_pivot,
+            gimbal_lock: gimbal,
+            outside_limits: outside,
+            iteration_limit: !qp.converged,
+        };
+        if theta_dot.iter().any(|v| !v.is_finite()) {
+            theta_dot = JointVector::zeros();
+            flags.iteration_limit = true;
+        }
+        for j in 0..DOF {
+            let l = limit_of(biped, state.support, j);
+            let q = state.theta[j];
+            let v = theta_dot[j].clamp(n.lo[j], n.hi[j]);
+            theta_dot[j] = v;
+            let next = q + v * dt;
+            // Round-off must not carry a joint that was inside its range outside it.
+            state.theta[j] = if q >= l.lower && q <= l.upper {
+                next.clamp(l.lower, l.upper)
+            } else {
+                next
+            };
+        }
+        let status = if flags.outside_limits {
+            StepStatus::OutsideLimits
+        } else if flags.iteration_limit {
+            StepStatus::IterationLimit
+        } else if flags.gimbal_lock {
+            StepStatus::GimbalLock
+        } else if flags.near_singular {
+            StepStatus::NearSingular
+        } else if flags.limits_active {
+            StepStatus::LimitsActive
+        } else {
+            StepStatus::Tracking
+        };
+        StepReport {
+            status,
+            flags,
+            error,
+            theta_dot,
+            qp,
+        }
+    }
+
+    /// Position IK by repeated steps toward a fixed `target` (ẋ_ref = 0) until every
+    /// weighted row's |error| ≤ `tolerance` or `max_iterations` steps; returns the last
+    /// report and the number of steps. With [`IkSettings::newton`] each step is one
+    /// (damped, bounded) Gauss–Newton step.
+    pub fn solve_position(
+        &mut self,
+        biped: &Biped,
+        state: &mut FloatingState,
+        target: &TaskVector,
+        dt: f64,
+        tolerance: f64,
+        max_iterations: u32,
+    ) -> (StepReport, u32) {
+        let reference = TaskReference::hold(*target);
+        let mut last = self.step(biped, state, &reference, dt);
+        let mut n = 1;
+        while n < max_iterations {
+            let x = crate::forward(biped, state);
+            let e = task_error(target, &x);
+            let done = e
+                .iter()
+                .zip(self.settings.weights)
+                .all(|(e, w)| w == 0.0 || e.abs() <= tolerance);
+            if done || last.status == StepStatus::InvalidInput {
+                break;
+            }
+            last = self.step(biped, state, &reference, dt);
+            n += 1;
+        }
+        (last, n)
+    }
+}
