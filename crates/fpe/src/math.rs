@@ -1,0 +1,97 @@
+//! The one math shim: every transcendental goes through `libm`, so host tests compute
+//! bit for bit what the Cortex-M4F computes.
+
+/// Square root (`libm::sqrt`).
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    libm::sqrt(x)
+}
+
+/// Four-quadrant arctangent of `y / x`, in radians (`libm::atan2`).
+#[inline]
+pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
+/// Arctangent, in radians (`libm::atan`).
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    libm::atan(x)
+}
+
+/// Tangent of an angle in radians (`libm::tan`).
+#[inline]
+pub(crate) fn tan(x: f64) -> f64 {
+    libm::tan(x)
+}
+
+/// Cosine of an angle in radians (`libm::cos`).
+#[inline]
+pub(crate) fn cos(x: f64) -> f64 {
+    libm::cos(x)
+}
+
+/// Sine of an angle in radians (`libm::sin`).
+#[inline]
+pub(crate) fn sin(x: f64) -> f64 {
+    libm::sin(x)
+}
+
+/// Arc cosine, in radians, of `x` clamped to [−1, 1] (`libm::acos`).
+#[inline]
+pub(crate) fn acos_clamped(x: f64) -> f64 {
+    libm::acos(x.clamp(-1.0, 1.0))
+}
+
+/// Arc sine, in radians, of `x` clamped to [−1, 1] (`libm::asin`).
+#[inline]
+pub(crate) fn asin_clamped(x: f64) -> f64 {
+    libm::asin(x.clamp(-1.0, 1.0))
+}
+
+/// Exponential (`libm::exp`).
+#[inline]
+pub(crate) fn exp(x: f64) -> f64 {
+    libm::exp(x)
+}
+
+/// `sqrt(x² + y²)` without undue overflow (`libm::hypot`).
+#[inline]
+pub(crate) fn hypot(x: f64, y: f64) -> f64 {
+    libm::hypot(x, y)
+}
+
+/// Cube root (`libm::cbrt`).
+#[inline]
+pub(crate) fn cbrt(x: f64) -> f64 {
+    libm::cbrt(x)
+}
+
+/// Angle wrapped to (−π, π], in radians.
+#[inline]
+pub(crate) fn wrap_angle(a: f64) -> f64 {
+    atan2(sin(a), cos(a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+
+    #[test]
+    fn shim_matches_known_values() {
+        // Exact values known by hand, independent of libm's own tests.
+        assert_eq!(sqrt(9.0), 3.0);
+        assert_eq!(hypot(3.0, 4.0), 5.0);
+        assert_eq!(cbrt(27.0), 3.0);
+        assert!((atan2(1.0, 1.0) - FRAC_PI_4).abs() < 1e-15);
+        assert!((atan(1.0) - FRAC_PI_4).abs() < 1e-15);
+        assert!((tan(FRAC_PI_4) - 1.0).abs() < 1e-15);
+        assert!((cos(PI) + 1.0).abs() < 1e-15);
+        assert!(sin(0.0).abs() < 1e-300);
+        assert!((acos_clamped(2.0)).abs() < 1e-300);
+        assert!((asin_clamped(1.0) - FRAC_PI_2).abs() < 1e-15);
+        assert!((exp(0.0) - 1.0).abs() < 1e-300);
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+    }
+}

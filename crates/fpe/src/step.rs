@@ -1,0 +1,206 @@
+//! The per-sample entry point: CoM state + stance pivot → capture point, capture
+//! regions, 2-D FPE, SFPE and one step requirement. Bounded time (iteration caps
+//! only), no allocation, no panic on any `f64`.
+
+use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::body::Body;
+use crate::capture::{CaptureRegions, CaptureSettings, capture_point, capture_regions};
+use crate::error::{FpeError, Quantity, finite};
+use crate::fpe2d::{Fpe2d, PlanarState, fpe2d};
+use crate::math::{cos, hypot, sin};
+use crate::recovery::{RecoveryModel, sip_from_cog};
+use crate::sfpe::{self, SfpeResult, SfpeSettings, SfpeStatus};
+
+/// One sample: where the CoM is and how it moves, relative to the stance pivot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepInput {
+    /// Stance pivot (ankle / CoP on the ground) (m, world).
+    pub pivot: Vector3<f64>,
+    /// CoM position (m, world).
+    pub com: Vector3<f64>,
+    /// CoM velocity (m/s, world).
+    pub com_velocity: Vector3<f64>,
+    /// Heading (yaw) of the body, the way it faces (rad, world).
+    pub heading: f64,
+}
+
+/// Settings of [`StepAdvisor`], with documented defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepSettings {
+    /// Capture point / capture regions (l_max, Δt_s, r_max, g). `max_step_length` also
+    /// bounds the FPE and SFPE steps.
+    pub capture: CaptureSettings,
+    /// SFPE bounds and solver (its `max_step_length` is overridden by `capture`'s).
+    pub sfpe: SfpeSettings,
+    /// Reorient the body to model (a)/(b) as §6 does (default `true`).
+    pub reorient: bool,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        Self {
+            capture: CaptureSettings::default(),
+            sfpe: SfpeSettings::default(),
+            reorient: true,
+        }
+    }
+}
+
+impl StepSettings {
+    /// Checks every field; the error names the bad one.
+    pub fn validate(&self) -> Result<(), FpeError> {
+        self.capture.validate()?;
+        self.sfpe.validate()
+    }
+}
+
+/// Where the step must go, if anywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum StepRequirement {
+    /// No step needed: the estimate lies within the support radius of the pivot.
+    NotRequired,
+    /// One step at `location` (m, world ground point) recovers balance.
+    Step {
+        /// Landing point (m, world).
+        location: Vector2<f64>,
+        /// Which estimator gave it.
+        source: StepSource,
+    },
+    /// No single step within the bounds suffices.
+    NotEnough,
+}
+
+/// The estimator behind a [`StepRequirement::Step`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum StepSource {
+    /// The SFPE of Menga 2021 (3-D, inertia, impact in the future).
+    Sfpe,
+    /// The planar FPE of Wight 2008 (impact now), when the SFPE has no answer.
+    Fpe2d,
+}
+
+/// Everything known about the next step for one sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepAdvice {
+    /// LIPM capture point ξ (m, world ground point).
+    pub capture_point: Vector2<f64>,
+    /// 0/1/2-step capture regions about the pivot.
+    pub capture: CaptureRegions,
+    /// Planar FPE in the vertical plane of the horizontal CoM velocity.
+    pub fpe2d: Fpe2d,
+    /// Planar FPE landing point (m, world ground point).
+    pub fpe2d_point: Vector2<f64>,
+    /// Model (a)/(b) picked by the 45° rule.
+    pub model: RecoveryModel,
+    /// The SFPE (status, step relative to the pivot).
+    pub sfpe: SfpeResult,
+    /// The SFPE landing point (m, world ground point).
+    pub sfpe_point: Vector2<f64>,
+    /// The verdict.
+    pub requirement: StepRequirement,
+}
+
+/// The per-sample step estimator: a body and settings, validated once.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepAdvisor {
+    /// The body (mass, central inertia).
+    pub body: Body,
+    /// The settings.
+    pub settings: StepSettings,
+}
+
+impl StepAdvisor {
+    /// Validates the body and settings.
+    pub fn new(body: Body, settings: StepSettings) -> Result<Self, FpeError> {
+        body.validate()?;
+        settings.validate()?;
+        Ok(Self { body, settings })
+    }
+
+    /// Assesses one sample. `Err` only for unusable input (non-finite, CoM not above
+    /// the pivot, tilt ≥ 1.2 rad).
+    pub fn assess(&self, input: &StepInput) -> Result<StepAdvice, FpeError> {
+        let s = &self.settings;
+        if input.pivot.iter().any(|x| !x.is_finite()) {
+            return Err(FpeError::NotFinite(Quantity::Pivot));
+        }
+        finite(input.heading, Quantity::Heading)?;
+        let g = s.capture.gravity;
+        let (xi, w0) = capture_point(&input.com, &input.com_velocity, input.pivot.z, g)?;
+        let ankle = input.pivot.xy();
+        let capture = capture_regions(&xi, &ankle, w0, &s.capture)?;
+        let rel = input.com - input.pivot;
+        let v = input.com_velocity;
+        // Planar FPE in the plane of the horizontal velocity (or of the CoM offset).
+        let vh = hypot(v.x, v.y);
+        let (ux, uy) = if vh > 0.0 {
+            (v.x / vh, v.y / vh)
+        } else {
+            let rh = hypot(rel.x, rel.y);
+            if rh > 0.0 {
+                (rel.x / rh, rel.y / rh)
+            } else {
+                (cos(input.heading), sin(input.heading))
+            }
+        };
+        let axis = Vector3::new(-uy, ux, 0.0);
+        let body_axis =
+            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -input.heading) * axis;
+        let i_perp = body_axis.dot(&(self.body.inertia * body_axis)).max(0.0);
+        let planar = PlanarState {
+            x: rel.x * ux + rel.y * uy,
+            h: rel.z,
+            vx: vh,
+            vz: v.z,
+        };
+        let f2 = fpe2d(&planar, self.body.mass, i_perp, g)?;
+        let fpe2d_point = input.com.xy() + Vector2::new(ux, uy) * f2.distance;
+        let from_cog = sip_from_cog(&self.body, &rel, &v, input.heading, g, s.reorient)?;
+        let mut sfpe_settings = s.sfpe;
+        sfpe_settings.max_step_length = s.capture.max_step_length;
+        let sfpe = if from_cog.state.theta < 1.2 {
+            sfpe::solve(&from_cog.sip, &from_cog.state, &sfpe_settings)?
+        } else {
+            return Err(FpeError::OutOfRange(Quantity::ComPosition));
+        };
+        let sfpe_point = ankle + sfpe.step.landing.xy();
+        let r = s.capture.support_radius;
+        let fallback = || {
+            let d = (fpe2d_point - ankle).norm();
+            if d <= r {
+                StepRequirement::NotRequired
+            } else if d <= s.capture.max_step_length {
+                StepRequirement::Step {
+                    location: fpe2d_point,
+                    source: StepSource::Fpe2d,
+                }
+            } else {
+                StepRequirement::NotEnough
+            }
+        };
+        let requirement = match sfpe.status {
+            SfpeStatus::OneStep if sfpe.step.step_length <= r => StepRequirement::NotRequired,
+            SfpeStatus::OneStep => StepRequirement::Step {
+                location: sfpe_point,
+                source: StepSource::Sfpe,
+            },
+            SfpeStatus::NoStepNeeded => StepRequirement::NotRequired,
+            SfpeStatus::BeyondStepBound => StepRequirement::NotEnough,
+            _ => fallback(),
+        };
+        Ok(StepAdvice {
+            capture_point: xi,
+            capture,
+            fpe2d: f2,
+            fpe2d_point,
+            model: from_cog.model,
+            sfpe,
+            sfpe_point,
+            requirement,
+        })
+    }
+}
