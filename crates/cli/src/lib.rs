@@ -12,6 +12,7 @@
 //! arithmetic. `poise import` turns C3D and OpenSim TRC/MOT recordings into MCAP logs of
 //! `poise.MarkerFrame` messages, `poise plot` draws what a verdict log says.
 
+pub mod assess;
 pub mod cdr;
 pub mod cli;
 pub mod fuzz;

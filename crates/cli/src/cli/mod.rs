@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::bail;
 
-pub use assess::{AssessArgs, assess};
+pub use assess::{AssessArgs, assess, engine_settings, preset};
 pub use generate::{GenerateArgs, generate};
 
 use crate::mcap_io::Compression;

@@ -3,13 +3,13 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::mcap_io::{Compression, McapOut};
 use crate::schema::{self, ForceSample, GaitEventMsg, MarkerFrame, NamedPoint, Time, Vec3};
 
 /// Subject parameters kept from the source file.
-#[derive(Serialize, Clone, Debug, Default, PartialEq)]
+#[derive(Serialize, Deserialize, Clone, Debug, Default, PartialEq)]
 pub struct SubjectInfo {
     /// Name or code.
     pub name: String,

@@ -1,0 +1,225 @@
+//! The summary of a run: counts, minimum margins and when, events, invalid samples, damage.
+
+use std::collections::{BTreeMap, HashMap};
+use std::fmt::Write as _;
+
+use poise::{GaitEvent, Verdict, VerdictClass};
+
+use crate::mcap_io::{ReadEnd, SkippedChunk};
+use crate::schema::{GaitEventMsg, Time};
+use crate::verdict::{CLASSES, class_name};
+
+/// A minimum and the log time where it occurred.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MinAt {
+    /// Smallest finite value seen, m.
+    pub value: Option<f64>,
+    /// Its log time, ns.
+    pub at_ns: u64,
+}
+
+impl MinAt {
+    fn add(&mut self, x: f64, ns: u64) {
+        if x.is_finite() && self.value.is_none_or(|v| x < v) {
+            self.value = Some(x);
+            self.at_ns = ns;
+        }
+    }
+}
+
+/// Everything the summary table says.
+#[derive(Debug, Default)]
+pub struct Summary {
+    /// Sample messages read (each gets a verdict).
+    pub input_samples: u64,
+    /// Verdicts written.
+    pub verdicts: u64,
+    /// Verdicts per class, in [`CLASSES`] order.
+    pub per_class: [u64; 5],
+    /// Minimum XCoM margin.
+    pub min_xcom: MinAt,
+    /// Minimum CoM margin.
+    pub min_com: MinAt,
+    /// Minimum capture-point margin.
+    pub min_capture: MinAt,
+    /// Minimum measured-CoP margin.
+    pub min_cop: MinAt,
+    /// Invalid samples: reason → (count, first log time).
+    pub invalid: BTreeMap<String, (u64, u64)>,
+    /// Gait events detected by the core: (kind, side) → count.
+    pub detected_events: BTreeMap<String, u64>,
+    /// Gait events in the file: label and context → count.
+    pub file_events: BTreeMap<String, u64>,
+    /// Damaged chunks skipped.
+    pub skipped_chunks: Vec<SkippedChunk>,
+    /// Messages on unsupported channels, by channel.
+    pub unsupported_messages: HashMap<u16, u64>,
+    /// Messages on further sample channels (only the first one is assessed), by channel.
+    pub other_sample_messages: HashMap<u16, u64>,
+    /// Messages whose channel was never declared.
+    pub orphan_messages: u64,
+    /// PointStamped messages that did not decode.
+    pub undecodable_points: u64,
+    /// PointStamped messages on marker topics declared after the first frame.
+    pub late_marker_topics: u64,
+    /// Force-plate messages that did not decode.
+    pub undecodable_plates: u64,
+    /// Event messages that did not decode.
+    pub undecodable_events: u64,
+}
+
+impl Summary {
+    /// Counts one verdict.
+    pub fn verdict(&mut self, log_ns: u64, v: &Verdict, reason: &str) {
+        self.verdicts += 1;
+        if let Some(i) = CLASSES.iter().position(|c| *c == v.class) {
+            self.per_class[i] += 1;
+        }
+        self.min_xcom.add(v.xcom_margin, log_ns);
+        self.min_com.add(v.com_margin, log_ns);
+        self.min_capture.add(v.capture_margin, log_ns);
+        self.min_cop.add(v.cop_margin, log_ns);
+        if v.class == VerdictClass::InvalidInput {
+            self.invalid
+                .entry(reason.to_owned())
+                .and_modify(|e| e.0 += 1)
+                .or_insert((1, log_ns));
+        }
+    }
+
+    /// Counts one detected event.
+    pub fn event(&mut self, e: &GaitEvent) {
+        *self
+            .detected_events
+            .entry(format!("{:?} {:?}", e.side, e.kind))
+            .or_insert(0) += 1;
+    }
+
+    /// Counts one event from the file.
+    pub fn file_event(&mut self, e: &GaitEventMsg) {
+        *self
+            .file_events
+            .entry(format!("{} {}", e.context, e.label).trim().to_owned())
+            .or_insert(0) += 1;
+    }
+
+    /// Number of verdicts of `class`.
+    #[must_use]
+    pub fn count(&self, class: VerdictClass) -> u64 {
+        CLASSES
+            .iter()
+            .position(|c| *c == class)
+            .map_or(0, |i| self.per_class[i])
+    }
+
+    /// The table printed at the end of `poise assess`.
+    #[must_use]
+    pub fn table(&self, topics: &dyn Fn(u16) -> String, end: &ReadEnd) -> String {
+        let mut s = String::new();
+        let t = |ns: u64| format!("{:.3} s", Time::from_nanos(ns).seconds());
+        let _ = writeln!(
+            s,
+            "samples            {:>9}   verdicts {:>9}",
+            self.input_samples, self.verdicts
+        );
+        for (c, n) in CLASSES.iter().zip(self.per_class) {
+            let pct = if self.verdicts > 0 {
+                100.0 * n as f64 / self.verdicts as f64
+            } else {
+                0.0
+            };
+            let _ = writeln!(s, "  {:<16} {n:>9}   {pct:5.1} %", class_name(*c));
+        }
+        for (name, m) in [
+            ("xcom_margin", self.min_xcom),
+            ("com_margin", self.min_com),
+            ("capture_margin", self.min_capture),
+            ("cop_margin", self.min_cop),
+        ] {
+            if let Some(v) = m.value {
+                let _ = writeln!(s, "min {name:<15} {v:>+9.4} m at {}", t(m.at_ns));
+            }
+        }
+        if !self.detected_events.is_empty() {
+            let ev: Vec<String> = self
+                .detected_events
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect();
+            let _ = writeln!(s, "gait events (detected)  {}", ev.join(", "));
+        }
+        if !self.file_events.is_empty() {
+            let ev: Vec<String> = self
+                .file_events
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect();
+            let _ = writeln!(s, "gait events (in file)   {}", ev.join(", "));
+        }
+        if !self.invalid.is_empty() {
+            let _ = writeln!(s, "invalid samples by reason:");
+            for (r, (n, first)) in &self.invalid {
+                let _ = writeln!(s, "  {n:>9}  {r}  (first at {})", t(*first));
+            }
+        }
+        for (id, n) in &self.unsupported_messages {
+            let _ = writeln!(s, "skipped {n} messages on {}", topics(*id));
+        }
+        for (id, n) in &self.other_sample_messages {
+            let _ = writeln!(
+                s,
+                "not assessed: {n} samples on {} (only the first sample topic is assessed)",
+                topics(*id)
+            );
+        }
+        for c in &self.skipped_chunks {
+            let _ = writeln!(
+                s,
+                "skipped damaged chunk at byte {} (log time {} to {}): {}",
+                c.offset,
+                t(c.start_ns),
+                t(c.end_ns),
+                c.reason
+            );
+        }
+        for (what, n) in [
+            ("messages on undeclared channels", self.orphan_messages),
+            ("undecodable PointStamped messages", self.undecodable_points),
+            (
+                "PointStamped messages on marker topics declared after the first frame",
+                self.late_marker_topics,
+            ),
+            ("undecodable force-plate messages", self.undecodable_plates),
+            ("undecodable event messages", self.undecodable_events),
+        ] {
+            if n > 0 {
+                let _ = writeln!(s, "ignored {n} {what}");
+            }
+        }
+        match end {
+            ReadEnd::Complete => {}
+            ReadEnd::Truncated { offset } => {
+                let _ = writeln!(s, "input truncated at byte {offset}");
+            }
+            ReadEnd::Corrupt { offset, reason } => {
+                let _ = writeln!(s, "input corrupt at byte {offset}: {reason}");
+            }
+        }
+        s
+    }
+}
+
+impl Summary {
+    /// Takes the verdict-side counts of `other` (the outputs count verdicts, the reader
+    /// counts inputs).
+    pub fn merge_verdicts(&mut self, other: &Self) {
+        self.verdicts = other.verdicts;
+        self.per_class = other.per_class;
+        self.min_xcom = other.min_xcom;
+        self.min_com = other.min_com;
+        self.min_capture = other.min_capture;
+        self.min_cop = other.min_cop;
+        self.invalid.clone_from(&other.invalid);
+        self.detected_events.clone_from(&other.detected_events);
+    }
+}
