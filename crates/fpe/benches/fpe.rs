@@ -1,2 +1,105 @@
-//! Criterion benchmarks (filled in below).
-fn main() {}
+//! Criterion benchmarks: SFPE solve over seeded pushes, the per-sample advisor, capture
+//! point and capture regions. Short runs (`--warm-up-time 1 --measurement-time 3`).
+
+use core::hint::black_box;
+use core::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{Vector2, Vector3};
+use poise_fpe::*;
+
+/// Seeded pushes: directions and speeds from a fixed LCG.
+fn scenarios(n: usize) -> Vec<PushScenario> {
+    let mut s: u64 = 0x5eed;
+    let mut next = || {
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let push = Push {
+                direction: next() * core::f64::consts::TAU,
+                speed: 0.2 + 1.6 * next(),
+                detection_angle: 0.1,
+            };
+            push_scenario(&Body::default(), &push, 0.0, STANDARD_GRAVITY).unwrap()
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let sc = scenarios(64);
+    let settings = SfpeSettings::default();
+    let mut g = c.benchmark_group("fpe");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    let mut i = 0;
+    g.bench_function("sfpe_solve_seeded_pushes", |b| {
+        b.iter(|| {
+            i = (i + 1) % sc.len();
+            black_box(sfpe(&sc[i].sip, &sc[i].detected, &settings))
+        });
+    });
+    let paper = push_scenario(
+        &Body::default(),
+        &Push {
+            direction: 110f64.to_radians(),
+            speed: 0.5,
+            detection_angle: 0.1,
+        },
+        0.0,
+        STANDARD_GRAVITY,
+    )
+    .unwrap();
+    g.bench_function("sfpe_solve_section6_110deg", |b| {
+        b.iter(|| black_box(sfpe(&paper.sip, black_box(&paper.detected), &settings)))
+    });
+    let adv = StepAdvisor::new(Body::default(), StepSettings::default()).unwrap();
+    let input = StepInput {
+        pivot: Vector3::zeros(),
+        com: Vector3::new(0.07, 0.03, 0.97),
+        com_velocity: Vector3::new(0.5, 0.2, -0.04),
+        heading: 0.0,
+    };
+    g.bench_function("step_advisor_assess", |b| {
+        b.iter(|| black_box(adv.assess(black_box(&input))))
+    });
+    let cs = CaptureSettings::default();
+    g.bench_function("capture_point", |b| {
+        b.iter(|| {
+            black_box(capture_point(
+                black_box(&input.com),
+                black_box(&input.com_velocity),
+                0.0,
+                STANDARD_GRAVITY,
+            ))
+        })
+    });
+    g.bench_function("capture_point_and_regions", |b| {
+        b.iter(|| {
+            let (xi, w0) = capture_point(
+                black_box(&input.com),
+                black_box(&input.com_velocity),
+                0.0,
+                STANDARD_GRAVITY,
+            )
+            .unwrap();
+            black_box(capture_regions(&xi, black_box(&Vector2::zeros()), w0, &cs))
+        });
+    });
+    let st = PlanarState {
+        x: 0.07,
+        h: 0.97,
+        vx: 0.5,
+        vz: -0.04,
+    };
+    g.bench_function("fpe2d", |b| {
+        b.iter(|| black_box(fpe2d(black_box(&st), 75.0, 11.8, STANDARD_GRAVITY)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -42,6 +42,7 @@ pub mod lm;
 mod math;
 mod recovery;
 mod sfpe;
+mod simulate;
 mod sip;
 mod step;
 
@@ -51,8 +52,9 @@ pub use error::{FpeError, Quantity};
 pub use fpe2d::{Fpe2d, PlanarState, fpe2d, point_mass_closed_form};
 pub use impact::{Impact, impact, inter_leg_cos, leg_angles};
 pub use lm::{LmSettings, LmStatus};
-pub use recovery::{RecoveryModel, SipFromCog, sip_from_cog};
+pub use recovery::{Push, PushScenario, RecoveryModel, SipFromCog, push_scenario, sip_from_cog};
 pub use sfpe::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep, solve as sfpe};
+pub use simulate::{SimSettings, StepOutcome, accelerations, impact_about_b, rk4, simulate_step};
 pub use sip::{
     STANDARD_GRAVITY, Sip, SipState, inertia_in_leg_frame, landing_alpha, leg_frame, rot_y, rot_z,
     swing_leg_direction,

@@ -123,8 +123,22 @@ where
             }
             j.set_column(k, &((rp - r) / h));
         }
-        let jtj = j.transpose() * j;
-        let g = j.transpose() * r;
+        let mut jtj = j.transpose() * j;
+        let mut g = j.transpose() * r;
+        // Active set: a variable on a bound whose descent direction −g points out of
+        // the box is held fixed, so the free ones converge at the full LM rate.
+        for k in 0..N {
+            let out_low = x[k] <= lo[k] && g[k] > 0.0;
+            let out_high = x[k] >= hi[k] && g[k] < 0.0;
+            if out_low || out_high {
+                for m in 0..N {
+                    jtj[(k, m)] = 0.0;
+                    jtj[(m, k)] = 0.0;
+                }
+                jtj[(k, k)] = 1.0;
+                g[k] = 0.0;
+            }
+        }
         if lambda < 0.0 {
             lambda = s.initial_damping * jtj.diagonal().amax().max(1e-300);
         }
@@ -143,6 +157,9 @@ where
             let rn = residual(&xn);
             let cn = rn.norm_squared();
             if finite(&rn) && cn < cost {
+                // Progress below round-off in x or in the cost: a stationary point.
+                let tiny_step = (xn - x).amax() <= 1e-14 * (1.0 + x.amax());
+                let tiny_gain = cost - cn <= 1e-15 * cost;
                 let predicted = cost - (r + j * (xn - x)).norm_squared();
                 let rho = if predicted > 0.0 {
                     (cost - cn) / predicted
@@ -155,7 +172,7 @@ where
                 x = xn;
                 r = rn;
                 cost = cn;
-                accepted = true;
+                accepted = !(tiny_step || tiny_gain);
                 break;
             }
             lambda *= nu;

@@ -173,3 +173,77 @@ mod tests {
         assert!(sip_from_cog(&body, &Vector3::new(0.0, 0.0, -1.0), &v, 0.0, 9.8, true).is_err());
     }
 }
+
+/// A push (Menga 2021 §6): an impulsive horizontal velocity of the COG of a body
+/// standing upright, detected when the tilt reaches `detection_angle`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Push {
+    /// Direction of the push (rad, world; 0 = along x).
+    pub direction: f64,
+    /// COG speed right after the push (m/s), > 0.
+    pub speed: f64,
+    /// Tilt at which the fall is detected (rad), > 0 (§6: 0.1 rad).
+    pub detection_angle: f64,
+}
+
+/// The state of the pushed pendulum at detection.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PushScenario {
+    /// The SIP, with the body yawed as the 45° rule picks.
+    pub sip: Sip,
+    /// The SIP state at detection, rebuilt from the COG state by eq. 29.
+    pub detected: SipState,
+    /// Time from the push to the detection (s).
+    pub detection_time: f64,
+    /// The model picked from the falling velocity at detection.
+    pub model: RecoveryModel,
+}
+
+/// Simulates a push on a body facing `heading` (rad) from upright rest until the tilt
+/// reaches the detection angle (RK4, 1 ms, at most 5 s), then rebuilds the SIP state
+/// from the COG position and velocity (eq. 29) as §6 does.
+pub fn push_scenario(
+    body: &Body,
+    push: &Push,
+    heading: f64,
+    gravity: f64,
+) -> Result<PushScenario, FpeError> {
+    body.validate()?;
+    finite(push.direction, Quantity::Push)?;
+    crate::error::positive(push.speed, Quantity::Push)?;
+    crate::error::positive(push.detection_angle, Quantity::Angle)?;
+    if push.detection_angle >= 1.0 {
+        return Err(FpeError::OutOfRange(Quantity::Angle));
+    }
+    let model = RecoveryModel::select(push.direction, heading);
+    let sip = Sip::new(
+        body.mass,
+        body.com_height,
+        inertia_in_leg_frame(&body.inertia, model.body_yaw()),
+        gravity,
+    )?;
+    let mut st = SipState {
+        theta_z: push.direction,
+        theta: 0.0,
+        gamma: 0.0,
+        omega: push.speed / body.com_height,
+    };
+    let dt = 1e-3;
+    let mut t = 0.0;
+    for _ in 0..5000 {
+        if st.theta >= push.detection_angle {
+            break;
+        }
+        st = crate::simulate::rk4(&sip, &st, dt);
+        t += dt;
+    }
+    let cog = sip.cog(st.theta_z, st.theta);
+    let v = sip.cog_velocity(&st);
+    let from = sip_from_cog(body, &cog, &v, heading, gravity, true)?;
+    Ok(PushScenario {
+        sip: from.sip,
+        detected: from.state,
+        detection_time: t,
+        model: from.model,
+    })
+}

@@ -1,0 +1,72 @@
+//! Distribution of SFPE solve times over seeded pushes: p50, p99, max, and iterations.
+//!
+//! `cargo run -p poise-fpe --release --example timing`
+
+use std::time::Instant;
+
+use poise_fpe::*;
+
+fn main() -> Result<(), FpeError> {
+    let mut s: u64 = 0x5eed;
+    let mut next = || {
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let settings = SfpeSettings::default();
+    let n = 2000;
+    let mut times = Vec::with_capacity(n);
+    let mut iters = Vec::with_capacity(n);
+    let mut statuses: Vec<(SfpeStatus, usize)> = Vec::new();
+    for _ in 0..n {
+        let push = Push {
+            direction: next() * core::f64::consts::TAU,
+            speed: 0.2 + 1.8 * next(),
+            detection_angle: 0.05 + 0.1 * next(),
+        };
+        let sc = push_scenario(&Body::default(), &push, 0.0, STANDARD_GRAVITY)?;
+        // Median of 5 repeats per scenario, to keep scheduler noise out of one sample.
+        let mut rep = [0.0; 5];
+        let mut r = None;
+        for t in &mut rep {
+            let t0 = Instant::now();
+            r = Some(core::hint::black_box(sfpe(
+                &sc.sip,
+                &sc.detected,
+                &settings,
+            )?));
+            *t = t0.elapsed().as_secs_f64() * 1e6;
+        }
+        rep.sort_by(f64::total_cmp);
+        times.push(rep[2]);
+        let r = r.unwrap_or_else(|| unreachable!());
+        iters.push(r.iterations);
+        match statuses.iter_mut().find(|(s, _)| *s == r.status) {
+            Some((_, c)) => *c += 1,
+            None => statuses.push((r.status, 1)),
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    iters.sort_unstable();
+    let p = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+    println!(
+        "SFPE solve over {n} seeded pushes (speed 0.2–2.0 m/s, any direction, detection 0.05–0.15 rad):"
+    );
+    println!(
+        "  p50 {:.2} us  p90 {:.2} us  p99 {:.2} us  max {:.2} us",
+        p(0.5),
+        p(0.9),
+        p(0.99),
+        p(1.0)
+    );
+    println!(
+        "  iterations: p50 {}  p99 {}  max {}  (cap {})",
+        iters[n / 2],
+        iters[(n - 1) * 99 / 100],
+        iters[n - 1],
+        settings.lm.max_iterations
+    );
+    println!("  statuses: {statuses:?}");
+    Ok(())
+}
