@@ -61,13 +61,12 @@ pub enum LegHeight {
 #[must_use]
 pub fn leg_height(cop: Vector2<f64>, leg_length: f64, com_xy: Vector2<f64>) -> LegHeight {
     let r = com_xy - cop;
-    let rho = math::hypot(r.x, r.y);
-    // (h − ρ)(h + ρ) loses less precision near the rim than h² − ρ².
-    let radicand = (leg_length - rho) * (leg_length + rho);
+    let rho2 = r.x * r.x + r.y * r.y;
+    let radicand = leg_length * leg_length - rho2;
     if radicand > 0.0 && radicand.is_finite() {
         LegHeight::Within(math::sqrt(radicand))
     } else {
-        let overshoot = rho - leg_length;
+        let overshoot = math::sqrt(rho2) - leg_length;
         LegHeight::OutOfReach {
             overshoot: if overshoot > 0.0 { overshoot } else { 0.0 },
         }

@@ -145,6 +145,23 @@ impl SaddleSpace {
         let x_ss = frame.to_saddle(x);
 
         let bos = BaseOfSupport::new(&frame, self.settings.heel_to_cop);
+        let [com_margin, xcom_margin] = bos.margins(&frame, c_ss, x_ss);
+        // Finite but huge inputs (|x| ~ 1e300) can overflow on the way; say so rather
+        // than hand back ∞ or NaN.
+        let all_finite = [
+            c_ss,
+            v_ss,
+            x_ss,
+            com_margin.nearest_ts,
+            xcom_margin.nearest_ts,
+        ]
+        .iter()
+        .all(|v| v.x.is_finite() && v.y.is_finite())
+            && com_margin.distance.is_finite()
+            && xcom_margin.distance.is_finite();
+        if !all_finite {
+            return Err(SaddleError::OutOfRange(Quantity::ComPosition));
+        }
         Ok(SaddleState {
             frame,
             bos,
@@ -155,8 +172,8 @@ impl SaddleSpace {
             omega0,
             xcom: x,
             xcom_ss: x_ss,
-            com_margin: bos.margin(&frame, c_ss),
-            xcom_margin: bos.margin(&frame, x_ss),
+            com_margin,
+            xcom_margin,
         })
     }
 }

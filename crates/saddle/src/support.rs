@@ -83,7 +83,27 @@ impl BaseOfSupport {
     /// nearest border point, in SS and mapped back to TS through `frame` (eq. 1, 9).
     #[must_use]
     pub fn margin(&self, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
-        let (nearest_ss, dist) = self.nearest_border_point(p_ss);
+        self.margin_on(&Border::of(self), frame, p_ss)
+    }
+
+    /// [`BaseOfSupport::margin`] for two points (e.g. CoM and XCoM), sharing the border
+    /// geometry between them.
+    #[must_use]
+    pub fn margins(
+        &self,
+        frame: &SaddleFrame,
+        a_ss: Vector2<f64>,
+        b_ss: Vector2<f64>,
+    ) -> [Margin; 2] {
+        let border = Border::of(self);
+        [
+            self.margin_on(&border, frame, a_ss),
+            self.margin_on(&border, frame, b_ss),
+        ]
+    }
+
+    fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
+        let (nearest_ss, dist) = border.nearest(p_ss);
         let inside = self.contains(p_ss);
         Margin {
             inside,
@@ -92,15 +112,41 @@ impl BaseOfSupport {
             nearest_ts: frame.to_task(nearest_ss),
         }
     }
+}
 
-    /// Nearest point of the border and its (unsigned) distance, over all border pieces.
-    fn nearest_border_point(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
-        let dh = self.heel_to_cop;
+/// The border pieces of a BoS, computed once per posture.
+struct Border {
+    dh: f64,
+    /// Per half (left, right): radius, sign of y, half-width along x at the rim, y of
+    /// the rim (where the arc meets |x| = d_h, or y = 0 when r ≤ d_h).
+    halves: [(f64, f64, f64, f64); 2],
+    /// The stretch lo < |x| ≤ hi of y = 0 where one half sticks out past the other.
+    lo: f64,
+    hi: f64,
+}
+
+impl Border {
+    fn of(b: &BaseOfSupport) -> Self {
+        let dh = b.heel_to_cop;
+        let half = |r: f64, sign: f64| {
+            let w = if r < dh { r } else { dh };
+            (r, sign, w, math::sqrt(r * r - w * w) * sign)
+        };
+        let (l, r) = (half(b.r_left, 1.0), half(b.r_right, -1.0));
+        let (lo, hi) = if l.2 < r.2 { (l.2, r.2) } else { (r.2, l.2) };
+        Self {
+            dh,
+            halves: [l, r],
+            lo,
+            hi,
+        }
+    }
+
+    /// Nearest point of the border and its (unsigned) distance, over all pieces.
+    fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
+        let dh = self.dh;
         let mut best = Nearest::new();
-        for (r, sign) in [(self.r_left, 1.0), (self.r_right, -1.0)] {
-            // Where the arc meets the band |x| = d_h (or the y = 0 line if r ≤ d_h).
-            let half_width = if r < dh { r } else { dh };
-            let rim = math::sqrt(r * r - half_width * half_width) * sign;
+        for &(r, sign, half_width, rim) in &self.halves {
             best.offer(p, arc_point(p, r, sign, half_width, rim));
             if r > dh {
                 best.offer(
@@ -113,11 +159,8 @@ impl BaseOfSupport {
                 );
             }
         }
-        // The stretch of y = 0 where the wider half sticks out past the narrower one.
-        let a_l = if self.r_left < dh { self.r_left } else { dh };
-        let a_r = if self.r_right < dh { self.r_right } else { dh };
-        let (lo, hi) = if a_l < a_r { (a_l, a_r) } else { (a_r, a_l) };
-        if hi > lo {
+        if self.hi > self.lo {
+            let (lo, hi) = (self.lo, self.hi);
             best.offer(
                 p,
                 segment_point(p, Vector2::new(lo, 0.0), Vector2::new(hi, 0.0)),
@@ -159,7 +202,7 @@ impl Nearest {
 /// Nearest point to `p` on the arc of radius `r` about the origin, on the half
 /// `sign·y ≥ 0`, limited to |x| ≤ `half_width`; `rim` is the arc end's y.
 fn arc_point(p: Vector2<f64>, r: f64, sign: f64, half_width: f64, rim: f64) -> Vector2<f64> {
-    let n = math::hypot(p.x, p.y);
+    let n = math::sqrt(p.x * p.x + p.y * p.y);
     if n > 0.0 {
         let q = p * (r / n);
         if q.y * sign >= 0.0 && q.x.abs() <= half_width {

@@ -1,0 +1,106 @@
+//! Saddle frame + both BoS margins (CoM and XCoM) per sample, on seeded random
+//! postures (DESIGN §9; target: median ≤ 100 ns). Also prints the ratio to Tiseo et
+//! al.'s 0.82 ms per MoS in MATLAB (Tiseo 2018 §4.3).
+//!
+//! `cargo bench -p poise-saddle --bench saddle`
+
+use core::hint::black_box;
+use core::time::Duration;
+use std::time::Instant;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{Vector2, Vector3};
+use poise_saddle::{SaddleFrame, SaddleInput, SaddleSpace};
+
+/// Tiseo et al. 2018 §4.3: 0.82 ms per MoS (MATLAB, i7-4710HQ).
+const TISEO_MOS_S: f64 = 0.82e-3;
+const POSTURES: usize = 1024;
+
+/// A small deterministic generator (xorshift64*), so the postures are seeded and the
+/// bench needs no extra dependency.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn postures() -> Vec<SaddleInput> {
+    let mut r = Rng(0x5add_1e5e_ed00_0001);
+    (0..POSTURES)
+        .map(|_| {
+            let right = Vector2::new(r.range(-0.5, 0.5), r.range(-0.2, 0.0));
+            let ang = r.range(0.0, core::f64::consts::PI);
+            let dist = r.range(0.1, 0.8);
+            let left = right + Vector2::new(ang.cos(), ang.sin()) * dist;
+            SaddleInput {
+                left,
+                right,
+                h_left: r.range(0.85, 1.05),
+                h_right: r.range(0.85, 1.05),
+                com: Vector3::new(r.range(-0.4, 0.4), r.range(-0.15, 0.15), r.range(0.85, 1.0)),
+                com_velocity: Vector3::new(
+                    r.range(0.5, 2.0),
+                    r.range(-0.3, 0.3),
+                    r.range(-0.1, 0.1),
+                ),
+                mass: r.range(50.0, 90.0),
+            }
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let inputs = postures();
+    let space = SaddleSpace::default();
+    let mut group = c.benchmark_group("saddle");
+    group
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+
+    let mut i = 0usize;
+    group.bench_function("evaluate (frame + potential + CoM/XCoM margins)", |b| {
+        b.iter(|| {
+            i = (i + 1) % POSTURES;
+            black_box(space.evaluate(black_box(&inputs[i])))
+        })
+    });
+    let mut j = 0usize;
+    group.bench_function("frame only", |b| {
+        b.iter(|| {
+            j = (j + 1) % POSTURES;
+            let p = black_box(&inputs[j]);
+            black_box(SaddleFrame::new(p.left, p.right, p.h_left, p.h_right, 1e-3))
+        })
+    });
+    group.finish();
+
+    // Our own median over the same postures, for the ratio line (criterion's estimate is
+    // in its report above; this is the same quantity measured in batches of POSTURES).
+    let mut per_sample = Vec::with_capacity(200);
+    for _ in 0..200 {
+        let t0 = Instant::now();
+        for p in &inputs {
+            let _ = black_box(space.evaluate(black_box(p)));
+        }
+        per_sample.push(t0.elapsed().as_secs_f64() / POSTURES as f64);
+    }
+    per_sample.sort_by(f64::total_cmp);
+    let median = per_sample[per_sample.len() / 2];
+    eprintln!(
+        "saddle: median {:.1} ns per evaluate (frame + both margins); Tiseo 2018 MATLAB 0.82 ms per MoS \
+         → {:.0}× faster",
+        median * 1e9,
+        TISEO_MOS_S / median
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
