@@ -139,6 +139,52 @@ pub fn impact_about_b(
     ))
 }
 
+/// Free flight on the stance pivot from `start` with the swing foot held at (α, α_z)
+/// until B_z = 0 (eq. 22), located by bisection on the last RK4 step (50 halvings).
+/// Returns the state at contact, the time (s) and whether contact happened within
+/// `max_time` (s) before |θ| exceeded `give_up` (rad).
+pub(crate) fn fly_until_contact(
+    sip: &Sip,
+    start: &SipState,
+    alpha: f64,
+    alpha_z: f64,
+    dt: f64,
+    max_time: f64,
+    give_up: f64,
+) -> (SipState, f64, bool) {
+    let bz = |st: &SipState| sip.swing_foot_height(st.theta, alpha, alpha_z);
+    let mut st = *start;
+    let mut t = 0.0;
+    let steps = (max_time / dt) as u64 + 1;
+    let mut hit = bz(&st) <= 0.0;
+    let mut n = 0;
+    while !hit && n < steps {
+        let next = rk4(sip, &st, dt);
+        if bz(&next) <= 0.0 && next.is_finite() {
+            let (mut lo, mut hi) = (0.0, dt);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if bz(&rk4(sip, &st, mid)) > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            st = rk4(sip, &st, hi);
+            t += hi;
+            hit = true;
+        } else {
+            st = next;
+            t += dt;
+        }
+        n += 1;
+        if !st.is_finite() || st.theta.abs() > give_up {
+            break;
+        }
+    }
+    (st, t, hit)
+}
+
 /// What happened in a simulated step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepOutcome {
@@ -184,42 +230,20 @@ pub fn simulate_step(
     if !alpha.is_finite() || !alpha_z.is_finite() {
         return Err(FpeError::NotFinite(Quantity::SwingAngles));
     }
-    let bz = |st: &SipState| sip.swing_foot_height(st.theta, alpha, alpha_z);
     let mut out = StepOutcome {
         closest_to_rest: f64::INFINITY,
         ..StepOutcome::default()
     };
     let (e0, k0) = (sip.total_energy(start), sip.vertical_momentum(start));
-    let mut st = *start;
-    let mut t = 0.0;
-    let steps = (s.max_flight / s.dt) as u64 + 1;
-    let mut hit = bz(&st) <= 0.0;
-    let mut n = 0;
-    while !hit && n < steps {
-        let next = rk4(sip, &st, s.dt);
-        if bz(&next) <= 0.0 && next.is_finite() {
-            // Bisection on the step length for the crossing of B_z = 0.
-            let (mut lo, mut hi) = (0.0, s.dt);
-            for _ in 0..50 {
-                let mid = 0.5 * (lo + hi);
-                if bz(&rk4(sip, &st, mid)) > 0.0 {
-                    lo = mid
-                } else {
-                    hi = mid
-                }
-            }
-            st = rk4(sip, &st, hi);
-            t += hi;
-            hit = true;
-        } else {
-            st = next;
-            t += s.dt;
-        }
-        n += 1;
-        if !st.is_finite() || st.theta.abs() > s.fallen_theta + 0.5 {
-            break;
-        }
-    }
+    let (st, t, hit) = fly_until_contact(
+        sip,
+        start,
+        alpha,
+        alpha_z,
+        s.dt,
+        s.max_flight,
+        s.fallen_theta + 0.5,
+    );
     out.pre = st;
     out.impact_time = t;
     let kref = sip.mass * sip.length * crate::math::sqrt(sip.gravity * sip.length);
