@@ -29,6 +29,7 @@ pub struct Assessor {
     settings: AssessorSettings,
     subject: Subject,
     space: SaddleSpace,
+    fpe: Option<poise_fpe::StepAdvisor>,
     last_t: Option<f64>,
     last_com: Option<(f64, Vector3<f64>)>,
     step_width: f64,
@@ -45,10 +46,21 @@ impl Assessor {
         let mut saddle = settings.saddle;
         saddle.heel_to_cop = subject.heel_to_cop;
         let space = SaddleSpace::new(saddle)?;
+        let fpe = if settings.use_fpe {
+            let mut fs = poise_fpe::StepSettings::default();
+            fs.capture.max_step_length = settings.max_step_per_height * subject.height;
+            fs.capture.gravity = settings.saddle.gravity;
+            poise_fpe::Body::anthropometric(subject.mass, subject.height)
+                .and_then(|b| poise_fpe::StepAdvisor::new(b, fs))
+                .ok()
+        } else {
+            None
+        };
         Ok(Self {
             settings,
             subject,
             space,
+            fpe,
             last_t: None,
             last_com: None,
             step_width: settings.default_step_width,

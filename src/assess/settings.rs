@@ -35,6 +35,9 @@ pub struct AssessorSettings {
     /// Apply the heel-strike leg extension of eq. 8 when a foot is in heel contact and
     /// its pitch is known. Default `true`.
     pub heel_strike_extension: bool,
+    /// Ask poise-fpe's foot placement estimator (SFPE, else planar FPE) for the step
+    /// when the XCoM leaves the BoS; `false` → the capture point. Default `true`.
+    pub use_fpe: bool,
 }
 
 impl Default for AssessorSettings {
@@ -48,6 +51,7 @@ impl Default for AssessorSettings {
             plate_min_force: 20.0,
             max_speed: 12.0,
             heel_strike_extension: true,
+            use_fpe: true,
         }
     }
 }

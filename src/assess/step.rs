@@ -1,7 +1,9 @@
-//! The step requirement when the XCoM leaves the BoS: the foot placement estimator when
-//! available, the capture point otherwise.
+//! The step requirement when the XCoM leaves the BoS: the foot placement estimator of
+//! poise-fpe (SFPE, Menga 2021; planar FPE, Wight 2008) when it answers, the capture
+//! point (ξ = c + ċ/ω0, the XCoM) otherwise.
 
 use nalgebra::{Vector2, Vector3};
+use poise_fpe::{StepInput, StepRequirement};
 use poise_saddle::SaddleState;
 
 use super::Assessor;
@@ -13,22 +15,52 @@ pub(super) struct Requirement {
     pub(super) target: Vector2<f64>,
     /// Distance from the stance CoP (m).
     pub(super) length: f64,
-    /// `false` when the model says no single step suffices.
+    /// `false` when the FPE finds no single step and the capture point is out of reach
+    /// too (both must say so: the FPE alone is not trusted to call a walk unrecoverable).
     pub(super) feasible: bool,
 }
 
-/// Capture point (Pratt 2006; ξ = c + ċ/ω0, the XCoM): the step must land on it.
+/// The step the FPE (else the capture point) asks for, from the stance CoP `stance`.
 pub(super) fn requirement(
-    _a: &Assessor,
-    _s: &Sample,
-    _vel: Vector3<f64>,
+    a: &Assessor,
+    s: &Sample,
+    vel: Vector3<f64>,
     stance: Vector2<f64>,
     st: &SaddleState,
 ) -> Requirement {
-    let target = st.xcom;
-    Requirement {
-        target,
-        length: (target - stance).norm(),
+    let capture = Requirement {
+        target: st.xcom,
+        length: (st.xcom - stance).norm(),
         feasible: true,
+    };
+    let Some(advisor) = a.fpe.as_ref() else {
+        return capture;
+    };
+    let heading = if vel.x * vel.x + vel.y * vel.y > 1e-6 {
+        crate::math::atan2(vel.y, vel.x)
+    } else {
+        0.0
+    };
+    let input = StepInput {
+        pivot: Vector3::new(stance.x, stance.y, 0.0),
+        com: s.com,
+        com_velocity: vel,
+        heading,
+    };
+    match advisor.assess(&input).map(|adv| adv.requirement) {
+        Ok(StepRequirement::Step { location, .. })
+            if location.x.is_finite() && location.y.is_finite() =>
+        {
+            Requirement {
+                target: location,
+                length: (location - stance).norm(),
+                feasible: true,
+            }
+        }
+        Ok(StepRequirement::NotEnough) => Requirement {
+            feasible: capture.length <= a.max_step_length(),
+            ..capture
+        },
+        _ => capture,
     }
 }
