@@ -219,6 +219,22 @@ mod tests {
         assert!((post.kinetic_energy(&imp.post) - imp.kinetic_after).abs() < 1e-9);
         assert!((post.vertical_momentum(&imp.post) - imp.vertical_momentum_after).abs() < 1e-9);
         assert!(imp.energy_loss() >= 0.0);
+        // Carnot in 3-D: the loss is ½ Δνᵀ 𝕄 Δν, with Δv from the impulse and ΔΩ from
+        // the rates before and after (about their own axes ŷ′, ŷ″ and ẑ).
+        let rf = leg_frame(pre.theta_z, pre.theta);
+        let iw = rf * p.inertia * rf.transpose();
+        let w = |tz: f64, om: f64, ga: f64| {
+            Vector3::new(-sin(tz), cos(tz), 0.0) * om + Vector3::z() * ga
+        };
+        let dw = w(imp.post.theta_z, imp.post.omega, imp.post.gamma)
+            - w(pre.theta_z, pre.omega, pre.gamma);
+        let dv = imp.impulse / p.mass;
+        let carnot = 0.5 * p.mass * dv.norm_squared() + 0.5 * dw.dot(&(iw * dw));
+        assert!(
+            (imp.energy_loss() - carnot).abs() < 1e-9 * imp.kinetic_before,
+            "{} vs {carnot}",
+            imp.energy_loss()
+        );
         // The COG is where the new SIP says it is, and the legs are both of length L.
         let g_from_b = post.cog(imp.post.theta_z, imp.post.theta) + imp.new_pivot;
         assert!((g_from_b - p.cog(pre.theta_z, pre.theta)).norm() < 1e-12);

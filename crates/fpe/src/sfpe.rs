@@ -88,7 +88,8 @@ pub enum SfpeStatus {
     MomentumUnbalanced,
     /// The solver stopped without meeting the tolerance for another reason.
     NoConvergence,
-    /// The COG moves towards the pivot (ω < 0): not falling yet, evaluate later.
+    /// The COG still moves towards the pivot (ω < 0) after 1.5 s of flight, or the
+    /// pendulum spins upright without tilting: evaluate later.
     NotFalling,
 }
 
@@ -213,8 +214,10 @@ impl Problem<'_> {
     }
 }
 
-/// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0 measured in the direction
-/// of the fall). Errors only for unusable input; everything else is a status.
+/// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
+/// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
+/// the top or back; RK4, 10 ms steps, at most 1.5 s); that wait is included in
+/// `time_to_impact`. Errors only for unusable input; everything else is a status.
 pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeResult, FpeError> {
     sip.validate()?;
     settings.validate()?;
@@ -236,9 +239,57 @@ pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeR
         result.status = SfpeStatus::NoStepNeeded;
         return Ok(result);
     }
-    if now.omega < 0.0 || (now.theta == 0.0 && now.omega == 0.0) {
+    if now.theta == 0.0 && now.omega == 0.0 {
         return Ok(result);
     }
+    if now.omega < 0.0 {
+        // Moving towards the pivot: fly on (RK4, 10 ms, ≤ 1.5 s) until it falls away,
+        // over the top or back, then solve from there; the wait joins time_to_impact.
+        let Some((sip2, st, wait)) = advance_to_fall(sip, now) else {
+            return Ok(result);
+        };
+        let mut r = solve_falling(&sip2, &st, settings, result)?;
+        r.step.time_to_impact += wait;
+        return Ok(r);
+    }
+    solve_falling(sip, now, settings, result)
+}
+
+/// Flies the SIP until it falls away from upright (θ ω > 0); a state with θ < 0 is
+/// re-expressed with θ ≥ 0 (θ_z + π, the body inertia yawed by π with it).
+fn advance_to_fall(sip: &Sip, now: &SipState) -> Option<(Sip, SipState, f64)> {
+    let dt = 0.01;
+    let mut st = *now;
+    for n in 1..=150 {
+        st = crate::simulate::rk4(sip, &st, dt);
+        if !st.is_finite() || st.theta.abs() >= 1.2 {
+            return None;
+        }
+        if st.theta * st.omega > 0.0 {
+            let t = f64::from(n) * dt;
+            if st.theta > 0.0 {
+                return Some((*sip, st, t));
+            }
+            let flip = SipState {
+                theta_z: st.theta_z + core::f64::consts::PI,
+                theta: -st.theta,
+                gamma: st.gamma,
+                omega: -st.omega,
+            };
+            let inertia = crate::sip::inertia_in_leg_frame(&sip.inertia, core::f64::consts::PI);
+            return Some((Sip { inertia, ..*sip }, flip, t));
+        }
+    }
+    None
+}
+
+/// The SFPE for a pendulum falling away from upright (θ ≥ 0, ω ≥ 0).
+fn solve_falling(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    mut result: SfpeResult,
+) -> Result<SfpeResult, FpeError> {
     let rest = SipState {
         theta_z: 0.0,
         ..*now

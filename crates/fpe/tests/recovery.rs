@@ -173,6 +173,48 @@ fn zero_velocity_upright_needs_no_step() {
     assert_eq!(a.requirement, StepRequirement::NotRequired);
 }
 
+#[test]
+fn a_cog_moving_over_the_pivot_is_flown_on_then_solved() {
+    // COG 0.1 m behind the ankle moving forward at 0.6 m/s (mid-stance of a walk): the
+    // SFPE first flies it over the top, then places the step ahead.
+    let body = Body::default();
+    let cog = Vector3::new(-0.1, 0.0, 0.97);
+    let v = Vector3::new(0.6, 0.0, 0.0);
+    let f = sip_from_cog(&body, &cog, &v, 0.0, STANDARD_GRAVITY, true).unwrap();
+    assert!(f.state.omega < 0.0);
+    let r = sfpe(&f.sip, &f.state, &SfpeSettings::default()).unwrap();
+    assert_eq!(r.status, SfpeStatus::OneStep);
+    assert!(r.step.landing.x > 0.2, "{:?}", r.step.landing);
+    // Oracle: the same configuration with a signed tilt (θ_z = 0, θ < 0), simulated.
+    let flip = |i: &Matrix3<f64>| inertia_in_leg_frame(i, core::f64::consts::PI);
+    let sip = Sip {
+        inertia: flip(&f.sip.inertia),
+        ..f.sip
+    };
+    let st = SipState {
+        theta_z: f.state.theta_z - core::f64::consts::PI,
+        theta: -f.state.theta,
+        gamma: f.state.gamma,
+        omega: -f.state.omega,
+    };
+    let o = simulate_step(
+        &sip,
+        &st,
+        r.step.alpha,
+        r.step.alpha_z,
+        &SimSettings::default(),
+    )
+    .unwrap();
+    assert!(o.came_to_rest, "{o:?}");
+    assert!(
+        (o.new_pivot - r.step.landing).norm() < 1e-4,
+        "{:?} vs {:?}",
+        o.new_pivot,
+        r.step.landing
+    );
+    assert!((o.impact_time - r.step.time_to_impact).abs() < 0.02);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
 
