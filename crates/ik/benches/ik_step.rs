@@ -2,11 +2,11 @@
 //! 15 DOF × 17 rows. Target: median ≤ 3 µs.
 #![allow(missing_docs)]
 
+use core::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use poise_ik::{
     Biped, FloatingState, IkSettings, IkSolver, Support, TaskReference, forward, jacobian, task,
 };
-use core::hint::black_box;
 
 fn scenario() -> (Biped, FloatingState, TaskReference) {
     let biped = Biped::from_height(1.75).expect("valid height");

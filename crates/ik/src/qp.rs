@@ -28,18 +28,26 @@ pub fn solve_box_qp_clarabel<const N: usize>(
     for i in 0..N {
         x[i] = 0.0f64.clamp(lo[i], hi[i]);
     }
+    // Scale the objective so that max |H_ii| = 1 (same minimiser; W spans 1e2…1e9 and
+    // Clarabel's tolerances are relative).
+    let scale = (0..N).map(|i| h[(i, i)].abs()).fold(0.0f64, f64::max);
+    let scale = if scale > 0.0 && scale.is_finite() {
+        1.0 / scale
+    } else {
+        1.0
+    };
     // P: upper triangle of H, column-major CSC.
     let (mut colptr, mut rowval, mut nzval) = (Vec::with_capacity(N + 1), Vec::new(), Vec::new());
     colptr.push(0);
     for c in 0..N {
         for r in 0..=c {
             rowval.push(r);
-            nzval.push(0.5 * (h[(r, c)] + h[(c, r)]));
+            nzval.push(0.5 * scale * (h[(r, c)] + h[(c, r)]));
         }
         colptr.push(rowval.len());
     }
     let p = CscMatrix::new(N, N, colptr, rowval, nzval);
-    let q: Vec<f64> = (0..N).map(|i| -g[i]).collect();
+    let q: Vec<f64> = (0..N).map(|i| -scale * g[i]).collect();
     // Rows: equalities for fixed variables first, then x ≤ hi and −x ≤ −lo.
     let fixed: Vec<usize> = (0..N).filter(|&i| lo[i] >= hi[i]).collect();
     let free: Vec<usize> = (0..N).filter(|&i| lo[i] < hi[i]).collect();
@@ -84,6 +92,11 @@ pub fn solve_box_qp_clarabel<const N: usize>(
         .tol_feas(1e-12)
         .tol_ktratio(1e-10)
         .max_iter(200)
+        // H's eigenvalues span ~1e8 (W spans 1e2…1e9): the default 1e-8 static
+        // regularisation would be comparable to the smallest one after scaling.
+        .static_regularization_constant(1e-14)
+        .iterative_refinement_reltol(1e-15)
+        .iterative_refinement_abstol(1e-15)
         .build()
     else {
         return fail;

@@ -161,7 +161,8 @@ fn joint(
 pub fn write_urdf(w: &mut impl Write, biped: &Biped, options: &UrdfOptions<'_>) -> fmt::Result {
     let s = &biped.segments;
     let tiny = options.tiny_mass;
-    let tiny_i = [1e-6 * tiny.max(1e-9) * 1e3; 3];
+    // Radius of gyration ~3 cm.
+    let tiny_i = [tiny * 1e-3; 3];
     let zero = Vector3::zeros();
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     writeln!(
