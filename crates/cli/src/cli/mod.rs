@@ -45,7 +45,7 @@ pub fn schema(name: Option<&str>) -> anyhow::Result<u8> {
     Ok(EXIT_OK)
 }
 
-/// `poise import IN -o OUT.mcap [--mot FILE]`.
+/// `poise import IN -o OUT.mcap [--mot FILE] [--keep A,B,...]`.
 ///
 /// # Errors
 /// When the input cannot be read or parsed, or the output written.
@@ -53,6 +53,7 @@ pub fn import(
     input: &Path,
     output: &Path,
     mot: Option<&Path>,
+    keep: &[String],
     compression: Compression,
 ) -> anyhow::Result<u8> {
     let ext = input
@@ -60,7 +61,7 @@ pub fn import(
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let rec = match ext.as_str() {
+    let mut rec = match ext.as_str() {
         "c3d" => crate::import::read_c3d(input)?,
         "trc" => crate::import::read_trc(input, mot)?,
         _ => bail!(
@@ -68,6 +69,9 @@ pub fn import(
             input.display()
         ),
     };
+    if !keep.is_empty() {
+        rec.keep_markers(keep)?;
+    }
     let n = rec.write_mcap(output, compression)?;
     let plates = rec.forces.len();
     eprintln!(

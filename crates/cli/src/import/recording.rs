@@ -58,6 +58,32 @@ impl Recording {
         self.start + i as f64 / self.rate
     }
 
+    /// Keeps only the markers labelled in `keep` (in the recording's order).
+    ///
+    /// # Errors
+    /// When a label in `keep` is not in the recording (the message lists the labels).
+    pub fn keep_markers(&mut self, keep: &[String]) -> anyhow::Result<()> {
+        for k in keep {
+            if !self.labels.iter().any(|l| l == k) {
+                anyhow::bail!(
+                    "--keep {k}: no such marker; the labels are {}",
+                    self.labels.join(",")
+                );
+            }
+        }
+        let cols: Vec<usize> = (0..self.labels.len())
+            .filter(|&i| keep.contains(&self.labels[i]))
+            .collect();
+        self.labels = cols.iter().map(|&i| self.labels[i].clone()).collect();
+        for row in &mut self.frames {
+            *row = cols
+                .iter()
+                .map(|&i| row.get(i).copied().flatten())
+                .collect();
+        }
+        Ok(())
+    }
+
     /// Writes the recording as MCAP: `/markers` (`poise.MarkerFrame`), `/events`,
     /// `/force/<n>`, `/subject`, plus metadata `poise.import`.
     ///

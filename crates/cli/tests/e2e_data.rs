@@ -1,0 +1,186 @@
+//! End to end on every recording in `../shared/data/`: import → assess; one verdict per
+//! sample; the output opens with poise and with the Python `mcap` package; CSV and MCAP
+//! verdicts agree.
+
+mod common;
+
+use common::*;
+use poise_cli::verdict::VerdictMsg;
+
+#[test]
+fn every_recording_imports_and_assesses_one_verdict_per_sample() {
+    let Some(data) = data_dir() else {
+        println!("SKIPPED: ../shared/data not found");
+        return;
+    };
+    let files = c3d_files(&data);
+    assert!(
+        files.len() >= 16,
+        "expected the 16 C3D files, found {}",
+        files.len()
+    );
+    let dir = tmp("e2e");
+    let py = python_mcap();
+    if py.is_none() {
+        println!(
+            "SKIPPED (python part): `python3 -c \"import mcap\"` fails; CI needs `pip install mcap` (or POISE_PYTHON=<venv python>)"
+        );
+    }
+    for f in &files {
+        let stem = f.file_stem().and_then(|s| s.to_str()).expect("name");
+        let log = dir.join(format!("{stem}.mcap"));
+        let out = dir.join(format!("{stem}.verdicts.mcap"));
+        let csv = dir.join(format!("{stem}.csv"));
+        let o = run(&[
+            "import",
+            f.to_str().expect("utf8"),
+            "-o",
+            log.to_str().expect("utf8"),
+        ]);
+        assert!(o.status.success(), "import {stem}: {}", stderr(&o));
+        let o = run(&[
+            "assess",
+            log.to_str().expect("utf8"),
+            "-o",
+            out.to_str().expect("utf8"),
+            "--csv",
+            csv.to_str().expect("utf8"),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "assess {stem}: {}", stderr(&o));
+
+        let (input, end, _) = read_all(&log);
+        assert!(end.is_complete());
+        let samples = on(&input, "/markers").len();
+        assert!(samples >= 1, "{stem}: no samples");
+        let (output, end, skipped) = read_all(&out);
+        assert!(
+            end.is_complete() && skipped.is_empty(),
+            "{stem}: output damaged"
+        );
+        let verdicts = on(&output, "/poise/verdict");
+        assert_eq!(verdicts.len(), samples, "{stem}: one verdict per sample");
+        // Same log times, in order.
+        for (v, s) in verdicts.iter().zip(on(&input, "/markers")) {
+            assert_eq!(
+                v.log_time, s.log_time,
+                "{stem}: verdict at the sample's log time"
+            );
+        }
+        assert!(
+            stderr(&o).contains(&format!("verdicts {samples:>9}")),
+            "{stem}: summary counts"
+        );
+
+        // CSV and MCAP agree, row by row.
+        let text = std::fs::read_to_string(&csv).expect("csv");
+        let rows: Vec<&str> = text.lines().skip(1).collect();
+        assert_eq!(rows.len(), samples, "{stem}: CSV rows");
+        for (row, m) in rows.iter().zip(&verdicts) {
+            let v: VerdictMsg<'_> = serde_json::from_slice(&m.data).expect("verdict json");
+            let cells: Vec<&str> = row.split(',').collect();
+            assert_eq!(cells[0], m.log_time.to_string());
+            assert_eq!(cells[3], v.class, "{stem}: class at {}", m.log_time);
+            let parse = |s: &str| {
+                if s.is_empty() {
+                    None
+                } else {
+                    s.parse::<f64>().ok()
+                }
+            };
+            assert_eq!(
+                parse(cells[12]),
+                v.xcom_margin,
+                "{stem}: xcom_margin at {}",
+                m.log_time
+            );
+            assert_eq!(
+                parse(cells[11]),
+                v.com_margin,
+                "{stem}: com_margin at {}",
+                m.log_time
+            );
+        }
+
+        if let Some(py) = &py {
+            let script = "import sys\nfrom mcap.reader import make_reader\nn=0\nwith open(sys.argv[1],'rb') as f:\n  for s,c,m in make_reader(f).iter_messages(topics=['/poise/verdict']): n+=1\nprint(n)";
+            let o = std::process::Command::new(py)
+                .args(["-c", script, out.to_str().expect("utf8")])
+                .output()
+                .expect("python");
+            assert!(o.status.success(), "python mcap on {stem}: {}", stderr(&o));
+            assert_eq!(
+                String::from_utf8_lossy(&o.stdout).trim(),
+                samples.to_string(),
+                "{stem}: python count"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn import_normalises_units_axes_events_and_plates() {
+    let Some(data) = data_dir() else {
+        println!("SKIPPED: ../shared/data not found");
+        return;
+    };
+    let rec =
+        poise_cli::import::read_c3d(&data.join("gaitalytics/treadmill_events.c3d")).expect("c3d");
+    // README: 12.06 s at 100 Hz, 43 events, 55.3 kg, 1.72 m, leg 0.90 m.
+    assert_eq!(rec.frames.len(), 1206);
+    assert_eq!(rec.events.len(), 43);
+    assert!((rec.subject.mass.expect("mass") - 55.3).abs() < 0.1);
+    assert!((rec.subject.height.expect("height") - 1.72).abs() < 0.01);
+    assert!((rec.subject.leg_length.expect("leg") - 0.90).abs() < 0.01);
+    // Metres, z up: the ASIS markers sit about 1 m above the floor; x forward means the
+    // ASIS are ahead of the PSIS, y left means the left ASIS is left of the right one.
+    let col = |name: &str| rec.labels.iter().position(|l| l == name).expect(name);
+    let (lasi, rasi, lpsi) = (col("LASIS"), col("RASIS"), col("LPSIS"));
+    let f = &rec.frames[600];
+    let (la, ra, lp) = (
+        f[lasi].expect("LASIS"),
+        f[rasi].expect("RASIS"),
+        f[lpsi].expect("LPSIS"),
+    );
+    assert!((0.8..1.2).contains(&la[2]), "ASIS height {} m", la[2]);
+    assert!(la[0] > lp[0], "ASIS ahead of PSIS");
+    assert!(la[1] > ra[1], "left is +y");
+    // Force plates: in single support (the other plate unloaded; on this split belt a
+    // foot may cross onto the other belt in double support) a loaded plate's CoP lies
+    // under a foot (within 0.2 m of the mean of its heel and MT2 markers), and the
+    // vertical force is at most a few body weights.
+    let feet = [(col("LHEE"), col("LMT2")), (col("RHEE"), col("RMT2"))];
+    let mut checked = 0;
+    for (i, frame) in rec.frames.iter().enumerate().step_by(10) {
+        for (k, plate) in rec.forces.iter().enumerate() {
+            let s = &plate[i];
+            if rec
+                .forces
+                .iter()
+                .enumerate()
+                .any(|(j, p)| j != k && p[i].force.z.abs() > 50.0)
+            {
+                continue;
+            }
+            let Some(cop) = s.cop else { continue };
+            if s.force.z < 300.0 {
+                continue;
+            }
+            assert!(s.force.z < 2.5 * 55.3 * 9.81, "GRF {} N", s.force.z);
+            let near = feet.iter().any(|(h, t)| match (frame[*h], frame[*t]) {
+                (Some(h), Some(t)) => {
+                    let (mx, my) = ((h[0] + t[0]) / 2.0, (h[1] + t[1]) / 2.0);
+                    ((cop.x - mx).powi(2) + (cop.y - my).powi(2)).sqrt() < 0.2
+                }
+                _ => false,
+            });
+            assert!(
+                near,
+                "frame {i}: CoP ({:.3}, {:.3}) under no foot",
+                cop.x, cop.y
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "only {checked} loaded plate samples checked");
+}
