@@ -84,8 +84,8 @@ fn bench(c: &mut Criterion) {
 
     // Our own median over the same postures, for the ratio line (criterion's estimate is
     // in its report above; this is the same quantity measured in batches of POSTURES).
-    let mut per_sample = Vec::with_capacity(200);
-    for _ in 0..200 {
+    let mut per_sample = Vec::with_capacity(2000);
+    for _ in 0..2000 {
         let t0 = Instant::now();
         for p in &inputs {
             let _ = black_box(space.evaluate(black_box(p)));
@@ -94,11 +94,17 @@ fn bench(c: &mut Criterion) {
     }
     per_sample.sort_by(f64::total_cmp);
     let median = per_sample[per_sample.len() / 2];
+    // On a shared, loaded machine the median includes preemption; the fastest batch is
+    // the better estimate of the unloaded cost. Both are printed.
+    let fastest = per_sample[0];
     eprintln!(
-        "saddle: median {:.1} ns per evaluate (frame + both margins); Tiseo 2018 MATLAB 0.82 ms per MoS \
-         → {:.0}× faster",
+        "saddle: evaluate (frame + potential + CoM/XCoM margins) over {POSTURES} seeded postures: \
+         batch median {:.1} ns, fastest batch {:.1} ns per sample; Tiseo 2018 (MATLAB) 0.82 ms \
+         per MoS → {:.0}× (median) / {:.0}× (fastest) faster",
         median * 1e9,
-        TISEO_MOS_S / median
+        fastest * 1e9,
+        TISEO_MOS_S / median,
+        TISEO_MOS_S / fastest
     );
 }
 

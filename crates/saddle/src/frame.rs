@@ -47,6 +47,7 @@ impl SaddleFrame {
     /// Non-finite inputs, non-positive leg lengths, a non-positive or non-finite
     /// `feet_together_epsilon` ([`Quantity::Point`]), and D < `feet_together_epsilon`
     /// ([`SaddleError::FeetTogether`]).
+    #[inline]
     pub fn new(
         left: Vector2<f64>,
         right: Vector2<f64>,

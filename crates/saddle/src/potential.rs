@@ -59,6 +59,7 @@ pub enum LegHeight {
 /// h_CoM,i = sqrt(h_i² − |c_xy − p_i|²), Tiseo 2018 eq. 3 (and A.1). `cop` and `com_xy`
 /// in m (ground plane), `leg_length` h_i in m.
 #[must_use]
+#[inline]
 pub fn leg_height(cop: Vector2<f64>, leg_length: f64, com_xy: Vector2<f64>) -> LegHeight {
     let r = com_xy - cop;
     let rho2 = r.x * r.x + r.y * r.y;
@@ -140,6 +141,7 @@ impl Legs {
 /// `com_xy` in m (TS ground plane), `mass` in kg, `gravity` in m/s². The inputs are
 /// taken as validated (see [`crate::SaddleSpace::evaluate`], which checks them).
 #[must_use]
+#[inline]
 pub fn potential(
     frame: &SaddleFrame,
     legs: &Legs,

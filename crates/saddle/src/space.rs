@@ -148,18 +148,21 @@ impl SaddleSpace {
         let [com_margin, xcom_margin] = bos.margins(&frame, c_ss, x_ss);
         // Finite but huge inputs (|x| ~ 1e300) can overflow on the way; say so rather
         // than hand back ∞ or NaN.
-        let all_finite = [
-            c_ss,
-            v_ss,
-            x_ss,
-            com_margin.nearest_ts,
-            xcom_margin.nearest_ts,
-        ]
-        .iter()
-        .all(|v| v.x.is_finite() && v.y.is_finite())
-            && com_margin.distance.is_finite()
-            && xcom_margin.distance.is_finite();
-        if !all_finite {
+        // One probe instead of a dozen branches: the sum is finite iff every term is
+        // (barring an overflow of the sum itself, which is out of range anyway).
+        let probe = c_ss.x
+            + c_ss.y
+            + v_ss.x
+            + v_ss.y
+            + x_ss.x
+            + x_ss.y
+            + com_margin.nearest_ts.x
+            + com_margin.nearest_ts.y
+            + xcom_margin.nearest_ts.x
+            + xcom_margin.nearest_ts.y
+            + com_margin.distance
+            + xcom_margin.distance;
+        if !probe.is_finite() {
             return Err(SaddleError::OutOfRange(Quantity::ComPosition));
         }
         Ok(SaddleState {

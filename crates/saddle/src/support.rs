@@ -52,6 +52,7 @@ impl BaseOfSupport {
     /// The BoS of a frame: r_i = |p_i − s0| (eq. 9). With the frame built from p_L, p_R,
     /// r_L = (1 − t)·D and r_R = |t|·D, so no CoP is needed again.
     #[must_use]
+    #[inline]
     pub fn new(frame: &SaddleFrame, heel_to_cop: f64) -> Self {
         let d = frame.cop_distance;
         Self {
@@ -82,6 +83,7 @@ impl BaseOfSupport {
     /// Signed distance (m, positive inside) of an SS point to the BoS border and the
     /// nearest border point, in SS and mapped back to TS through `frame` (eq. 1, 9).
     #[must_use]
+    #[inline]
     pub fn margin(&self, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         self.margin_on(&Border::of(self), frame, p_ss)
     }
@@ -89,6 +91,7 @@ impl BaseOfSupport {
     /// [`BaseOfSupport::margin`] for two points (e.g. CoM and XCoM), sharing the border
     /// geometry between them.
     #[must_use]
+    #[inline]
     pub fn margins(
         &self,
         frame: &SaddleFrame,
@@ -102,6 +105,7 @@ impl BaseOfSupport {
         ]
     }
 
+    #[inline]
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         let (nearest_ss, dist) = border.nearest(p_ss);
         let inside = self.contains(p_ss);
@@ -126,6 +130,7 @@ struct Border {
 }
 
 impl Border {
+    #[inline]
     fn of(b: &BaseOfSupport) -> Self {
         let dh = b.heel_to_cop;
         let half = |r: f64, sign: f64| {
@@ -142,35 +147,37 @@ impl Border {
         }
     }
 
-    /// Nearest point of the border and its (unsigned) distance, over all pieces.
+    /// Nearest point of the border and its (unsigned) distance.
+    ///
+    /// The border is symmetric in x_SS, so the search runs on |x| and the sign is put
+    /// back at the end. On x ≥ 0 the pieces are: per half, the arc from its apex
+    /// (0, ±r) to its rim end (w, rim) and, when r > d_h, the side segment x = d_h from
+    /// y = 0 to the rim; plus the stretch of y = 0 between the halves' widths. Only the
+    /// half on q's side of y = 0 needs searching: for q.y ≥ 0, every point of the lower
+    /// pieces is at least as far as their top end (w_R, 0) (the lower arc's nearest point
+    /// to an upper q is an end of it, and a side segment's is its top), and (w_R, 0) lies
+    /// on the stretch or on the upper half's end. The brute-force property test checks it.
+    #[inline]
     fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
-        let dh = self.dh;
+        let q = Vector2::new(p.x.abs(), p.y);
+        let n = math::sqrt(q.x * q.x + q.y * q.y);
+        let inv_n = if n > 0.0 { 1.0 / n } else { 0.0 };
+        let (r, sign, half_width, rim) = self.halves[usize::from(q.y < 0.0)];
         let mut best = Nearest::new();
-        for &(r, sign, half_width, rim) in &self.halves {
-            best.offer(p, arc_point(p, r, sign, half_width, rim));
-            if r > dh {
-                best.offer(
-                    p,
-                    segment_point(p, Vector2::new(dh, 0.0), Vector2::new(dh, rim)),
-                );
-                best.offer(
-                    p,
-                    segment_point(p, Vector2::new(-dh, 0.0), Vector2::new(-dh, rim)),
-                );
-            }
+        best.offer(q, arc_point(q, inv_n, r, sign, half_width, rim));
+        if r > self.dh {
+            let (y0, y1) = if sign > 0.0 { (0.0, rim) } else { (rim, 0.0) };
+            best.offer(q, Vector2::new(self.dh, clamp(q.y, y0, y1)));
         }
         if self.hi > self.lo {
-            let (lo, hi) = (self.lo, self.hi);
-            best.offer(
-                p,
-                segment_point(p, Vector2::new(lo, 0.0), Vector2::new(hi, 0.0)),
-            );
-            best.offer(
-                p,
-                segment_point(p, Vector2::new(-lo, 0.0), Vector2::new(-hi, 0.0)),
-            );
+            best.offer(q, Vector2::new(clamp(q.x, self.lo, self.hi), 0.0));
         }
-        (best.point, math::sqrt(best.dist2))
+        let x = if p.x < 0.0 {
+            -best.point.x
+        } else {
+            best.point.x
+        };
+        (Vector2::new(x, best.point.y), math::sqrt(best.dist2))
     }
 }
 
@@ -191,50 +198,45 @@ impl Nearest {
     #[inline]
     fn offer(&mut self, p: Vector2<f64>, q: Vector2<f64>) {
         let d2 = (p - q).norm_squared();
-        // A NaN candidate never wins; the first finite one always does.
-        if d2 < self.dist2 || !self.dist2.is_finite() {
+        // A NaN candidate never wins (all-NaN leaves ∞, which evaluate reports).
+        if d2 < self.dist2 {
             self.point = q;
             self.dist2 = d2;
         }
     }
 }
 
-/// Nearest point to `p` on the arc of radius `r` about the origin, on the half
-/// `sign·y ≥ 0`, limited to |x| ≤ `half_width`; `rim` is the arc end's y.
-fn arc_point(p: Vector2<f64>, r: f64, sign: f64, half_width: f64, rim: f64) -> Vector2<f64> {
-    let n = math::sqrt(p.x * p.x + p.y * p.y);
-    if n > 0.0 {
-        let q = p * (r / n);
-        if q.y * sign >= 0.0 && q.x.abs() <= half_width {
-            return q;
-        }
-    }
-    // Otherwise one of the two end points is nearest (the arc is less than a half circle
-    // or exactly one, so its nearest point to a direction outside it is an end).
-    let e1 = Vector2::new(half_width, rim);
-    let e2 = Vector2::new(-half_width, rim);
-    if n == 0.0 {
-        // Every arc point is at distance r; any is nearest. Take the apex.
-        return Vector2::new(0.0, r * sign);
-    }
-    if (p - e1).norm_squared() <= (p - e2).norm_squared() {
-        e1
+/// `x` limited to [lo, hi] (lo ≤ hi); a NaN maps to `lo` (`f64::clamp` passes NaN on).
+#[inline]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x > lo {
+        if x < hi { x } else { hi }
     } else {
-        e2
+        lo
     }
 }
 
-/// Nearest point to `p` on the segment a–b.
-fn segment_point(p: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> Vector2<f64> {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    if len2 <= 0.0 {
-        return a;
+/// Nearest point to `q` (with q.x ≥ 0, `inv_n` = 1/|q|, 0 for q = 0) on the arc of radius `r` about the
+/// origin on the half `sign·y ≥ 0` with |x| ≤ `half_width`; `rim` is the y of its end.
+#[inline]
+fn arc_point(
+    q: Vector2<f64>,
+    inv_n: f64,
+    r: f64,
+    sign: f64,
+    half_width: f64,
+    rim: f64,
+) -> Vector2<f64> {
+    if inv_n > 0.0 {
+        let on = q * (r * inv_n);
+        if on.y * sign >= 0.0 && on.x <= half_width {
+            return on;
+        }
+        // Outside the arc's angular range: with q.x ≥ 0 the end (w, rim) is nearest.
+        return Vector2::new(half_width, rim);
     }
-    let s = (p - a).dot(&ab) / len2;
-    // `clamp` passes a NaN through: map it to an end point instead.
-    let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, 1.0) };
-    a + ab * s
+    // q = 0: every arc point is at distance r. Take the apex.
+    Vector2::new(0.0, r * sign)
 }
 
 /// Hof's extrapolated CoM, XCoM = c + v/ω0 with ω0 = sqrt(g/l) (Hof et al. 2005), on the

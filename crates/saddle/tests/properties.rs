@@ -236,6 +236,65 @@ proptest! {
     }
 }
 
+/// Border points of a BoS found by brute force: points on every circle and line that
+/// carries a border piece, kept when `contains` changes within 1e-7 m around them.
+/// Independent of the piece enumeration in `support.rs`.
+fn brute_border(b: &poise_saddle::BaseOfSupport) -> Vec<Vector2<f64>> {
+    let mut cands = Vec::new();
+    let steps = 4000;
+    for r in [b.r_left, b.r_right] {
+        for k in 0..steps {
+            let a = k as f64 / steps as f64 * core::f64::consts::TAU;
+            cands.push(Vector2::new(r * libm::cos(a), r * libm::sin(a)));
+        }
+    }
+    let span = b.r_left.max(b.r_right);
+    for k in 0..=steps {
+        let u = -span + 2.0 * span * k as f64 / steps as f64;
+        cands.push(Vector2::new(b.heel_to_cop, u));
+        cands.push(Vector2::new(-b.heel_to_cop, u));
+        cands.push(Vector2::new(u, 0.0));
+    }
+    let e = 1e-7;
+    cands
+        .into_iter()
+        .filter(|c| {
+            let ins = (0..8)
+                .map(|k| {
+                    let a = k as f64 * core::f64::consts::FRAC_PI_4;
+                    b.contains(c + Vector2::new(libm::cos(a), libm::sin(a)) * e)
+                })
+                .filter(|&x| x)
+                .count();
+            ins > 0 && ins < 8
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn margin_distance_matches_brute_force(
+        i in posture(), dh in 0.02..0.3_f64, qx in -0.6..0.6_f64, qy in -0.6..0.6_f64
+    ) {
+        let f = SaddleFrame::new(i.left, i.right, i.h_left, i.h_right, 1e-3).unwrap();
+        let b = poise_saddle::BaseOfSupport::new(&f, dh);
+        let q = Vector2::new(qx, qy);
+        let m = b.margin(&f, q);
+        let border = brute_border(&b);
+        prop_assume!(!border.is_empty());
+        let brute = border.iter().map(|c| (c - q).norm()).fold(f64::INFINITY, f64::min);
+        // Sampling step ≤ 2π·0.8 m/4000 ≈ 1.3 mm on the circles: the brute-force minimum
+        // overestimates by at most half a step squared over the distance, or ~0.7 mm.
+        prop_assert!(
+            (m.distance.abs() - brute).abs() < 1.5e-3,
+            "margin {} vs brute force {}", m.distance, brute
+        );
+        prop_assert!(m.distance.abs() <= brute + 1e-12, "margin {} > brute {}", m.distance.abs(), brute);
+    }
+}
+
 #[test]
 fn feet_together_and_nan_are_errors_not_nan() {
     let p = Vector2::new(0.3, 0.1);
