@@ -100,7 +100,7 @@ pub fn fpe2d(st: &PlanarState, mass: f64, inertia: f64, gravity: f64) -> Result<
     } else if fhi > 0.0 || !fhi.is_finite() {
         hi
     } else {
-        illinois(f, lo, hi, flo, fhi)
+        illinois(f, lo, hi, flo, fhi, 100)
     };
     let l2 = d * d + st.h * st.h;
     let hp = inertia * rate_m + mass * (st.h * vx + d * st.vz);
@@ -117,10 +117,17 @@ pub fn fpe2d(st: &PlanarState, mass: f64, inertia: f64, gravity: f64) -> Result<
     })
 }
 
-/// Illinois regula falsi on a bracket with f(lo) > 0 ≥ f(hi), 100 iterations at most.
-fn illinois(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, mut flo: f64, mut fhi: f64) -> f64 {
+/// Illinois regula falsi on a bracket with f(lo) > 0 ≥ f(hi), `cap` iterations at most.
+pub(crate) fn illinois(
+    f: impl Fn(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    mut flo: f64,
+    mut fhi: f64,
+    cap: u32,
+) -> f64 {
     let mut side = 0;
-    for _ in 0..100 {
+    for _ in 0..cap {
         let x = (lo * fhi - hi * flo) / (fhi - flo);
         let x = if x.is_finite() && x > lo && x < hi {
             x

@@ -14,13 +14,13 @@
 //! the impact: θ_z⁻ = θ_z0 + ∫ γ/ω dθ, and the time to impact t = ∫ dθ/ω, both by an
 //! 8-point Gauss–Legendre quadrature over θ = θ₀ + (θ⁻ − θ₀) s² (regular at ω₀ = 0).
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{FpeError, Quantity, finite, positive};
 use crate::impact::{Impact, impact};
 use crate::lm::{self, LmSettings, LmStatus};
-use crate::math::{asin_clamped, atan, cos, sqrt, tan};
+use crate::math::{asin_clamped, atan, cos, sin, sqrt, tan};
 use crate::sip::{Sip, SipState, rot_z};
 
 /// Settings of the SFPE, with documented defaults.
@@ -165,6 +165,10 @@ struct Problem<'a> {
     t0: f64,
     k0: f64,
     theta0: f64,
+    /// tan θ₀, the floor of tan θ⁻.
+    tan0: f64,
+    /// m L √(gL) (kg m²/s), the scale of eq. 28's residual.
+    kref: f64,
 }
 
 impl Problem<'_> {
@@ -186,15 +190,54 @@ impl Problem<'_> {
         Some((pre, impact(self.sip, &pre, x.x, x.y)?))
     }
 
-    /// Residuals of eq. 27 and 28, dimensionless.
+    /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`impact()`] in the
+    /// pre-impact heading frame (θ_z⁻ = 0), four transcendentals per call:
+    /// tan θ⁻ = tan(α/2)/cos α_z; k^γ⁺ = ẑ·H_B⁻ (the γ row of P⁺u⁺ = Sᵀ𝕄ν⁻);
+    /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both.
     fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
-        let Some((pre, imp)) = self.eval(x) else {
-            return Vector2::repeat(f64::NAN);
+        let nan = Vector2::repeat(f64::NAN);
+        let sip = self.sip;
+        let (sa, ca) = (sin(x.x), cos(x.x));
+        let (sz, cz) = (sin(x.y), cos(x.y));
+        let t = (sa / (1.0 + ca) / cz).max(self.tan0);
+        let c = 1.0 / sqrt(1.0 + t * t);
+        let s = t * c;
+        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
+            return nan;
         };
-        let e = self.sip.upright_energy();
-        let te = imp.kinetic_after + self.sip.potential_energy(pre.theta);
-        let kref = self.sip.mass * self.sip.length * sqrt(self.sip.gravity * self.sip.length);
-        Vector2::new((te - e) / e, imp.vertical_momentum_after / kref)
+        let ry = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
+        let iw = ry * sip.inertia * ry.transpose();
+        let l = sip.length;
+        let r_ag = Vector3::new(s * l, 0.0, c * l);
+        let r_bg = ry * Vector3::new(-sa * cz, -sa * sz, ca) * l;
+        let w_pre = Vector3::new(0.0, w, g);
+        let v_pre = w_pre.cross(&r_ag);
+        let rh = crate::math::hypot(r_bg.x, r_bg.y);
+        let y2 = if rh > 0.0 {
+            Vector3::new(-r_bg.y / rh, r_bg.x / rh, 0.0)
+        } else {
+            Vector3::y()
+        };
+        let z = Vector3::z();
+        let m = sip.mass;
+        let sv = [y2.cross(&r_bg), z.cross(&r_bg)];
+        let sw = [y2, z];
+        let dot = |i: usize, v: &Vector3<f64>, wv: &Vector3<f64>| {
+            m * sv[i].dot(v) + sw[i].dot(&(iw * wv))
+        };
+        let p = Matrix2::new(
+            dot(0, &sv[0], &sw[0]),
+            dot(0, &sv[1], &sw[1]),
+            dot(1, &sv[0], &sw[0]),
+            dot(1, &sv[1], &sw[1]),
+        );
+        let rhs = Vector2::new(dot(0, &v_pre, &w_pre), dot(1, &v_pre, &w_pre));
+        let Some(u) = crate::impact::solve2(&p, &rhs) else {
+            return nan;
+        };
+        let e = sip.upright_energy();
+        let te = 0.5 * u.dot(&rhs) + e * c;
+        Vector2::new((te - e) / e, rhs.y / self.kref)
     }
 
     /// (θ_z⁻ − θ_z0, time to impact) by quadrature of γ/ω and 1/ω over θ.
@@ -299,6 +342,8 @@ fn solve_falling(
         t0: sip.total_energy(&rest),
         k0: sip.vertical_momentum(&rest),
         theta0: now.theta,
+        tan0: tan(now.theta),
+        kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
     };
     let a_lo = 2.0 * now.theta;
     let a_hi = settings.alpha_limit(sip.length);
@@ -307,26 +352,20 @@ fn solve_falling(
         result.status = SfpeStatus::BeyondStepBound;
         return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
     }
-    // Bracket eq. 27 along α at α_z = 0 for a starting point.
-    let mut x0 = Vector2::new(a_lo, 0.0);
-    let mut prev: Option<(f64, f64)> = None;
-    for k in 0..=8 {
-        let a = a_lo + (a_hi - a_lo) * f64::from(k) / 8.0;
-        let r = p.residual(&Vector2::new(a, 0.0)).x;
-        if !r.is_finite() {
-            continue;
-        }
-        x0.x = a;
-        if let Some((ap, rp)) = prev {
-            if rp > 0.0 && r <= 0.0 {
-                x0.x = ap + (a - ap) * rp / (rp - r);
-                break;
-            }
-        } else if r <= 0.0 {
-            break;
-        }
-        prev = Some((a, r));
-    }
+    // Start: eq. 27 along α at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by a
+    // few Illinois steps (the LM then mostly has α_z and the last digits to find).
+    let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0)).x;
+    let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+    let a0 = if !(r_lo.is_finite() && r_hi.is_finite()) {
+        0.5 * (a_lo + a_hi)
+    } else if r_lo <= 0.0 {
+        a_lo
+    } else if r_hi >= 0.0 {
+        a_hi
+    } else {
+        crate::fpe2d::illinois(r1, a_lo, a_hi, r_lo, r_hi, 6)
+    };
+    let x0 = Vector2::new(a0, 0.0);
     let out = lm::solve(
         |x| p.residual(x),
         x0,
@@ -391,4 +430,66 @@ fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResu
         impulse: rot * imp.impulse,
     };
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sip::STANDARD_GRAVITY;
+
+    #[test]
+    fn lean_residual_equals_the_full_impact() {
+        // Two formulations of eq. 27–28: the lean heading-frame residual and the full
+        // impact of `impact()` at the same (α, α_z).
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let now = SipState {
+            theta_z: 0.0,
+            theta: 0.1,
+            gamma: 0.2,
+            omega: 0.7,
+        };
+        let p = Problem {
+            sip: &sip,
+            t0: sip.total_energy(&now),
+            k0: sip.vertical_momentum(&now),
+            theta0: 0.1,
+            tan0: tan(0.1),
+            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
+        };
+        for x in [
+            Vector2::new(0.3, 0.0),
+            Vector2::new(0.5, 0.2),
+            Vector2::new(0.7, -0.4),
+        ] {
+            let (pre, imp) = p.eval(&x).unwrap();
+            let e = sip.upright_energy();
+            let full = Vector2::new(
+                (imp.kinetic_after + sip.potential_energy(pre.theta) - e) / e,
+                imp.vertical_momentum_after / p.kref,
+            );
+            assert!(
+                (p.residual(&x) - full).amax() < 1e-12,
+                "{x:?}: {:?} vs {full:?}",
+                p.residual(&x)
+            );
+        }
+    }
+
+    #[test]
+    fn bad_settings_name_the_field() {
+        let s = SfpeSettings {
+            max_alpha_z: 2.0,
+            ..SfpeSettings::default()
+        };
+        assert_eq!(s.validate(), Err(FpeError::OutOfRange(Quantity::MaxAlphaZ)));
+        let s = SfpeSettings {
+            max_step_length: f64::NAN,
+            ..SfpeSettings::default()
+        };
+        assert_eq!(
+            s.validate(),
+            Err(FpeError::NotFinite(Quantity::MaxStepLength))
+        );
+    }
 }

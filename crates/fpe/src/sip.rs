@@ -126,7 +126,12 @@ impl Sip {
     /// M_γγ = I₃₃ cos²θ + I₁₁ sin²θ − 2 I₃₁ sin θ cos θ + mL² sin²θ.
     #[must_use]
     pub fn mass_matrix(&self, theta: f64) -> Matrix2<f64> {
-        let (s, c) = (sin(theta), cos(theta));
+        self.mass_matrix_sc(sin(theta), cos(theta))
+    }
+
+    /// [`Sip::mass_matrix`] from s = sin θ and c = cos θ.
+    #[must_use]
+    pub fn mass_matrix_sc(&self, s: f64, c: f64) -> Matrix2<f64> {
         let i = &self.inertia;
         let mww = i[(1, 1)] + self.ml2();
         let mwg = i[(1, 2)] * c - i[(0, 1)] * s;
@@ -225,13 +230,26 @@ impl Sip {
     /// `theta`) or M_γγ vanishes; `omega_sign` picks the branch.
     #[must_use]
     pub fn rates_at(&self, theta: f64, t0: f64, k0: f64, omega_sign: f64) -> Option<(f64, f64)> {
-        let m = self.mass_matrix(theta);
+        self.rates_at_sc(sin(theta), cos(theta), t0, k0, omega_sign)
+    }
+
+    /// [`Sip::rates_at`] from s = sin θ and c = cos θ.
+    #[must_use]
+    pub fn rates_at_sc(
+        &self,
+        s: f64,
+        c: f64,
+        t0: f64,
+        k0: f64,
+        omega_sign: f64,
+    ) -> Option<(f64, f64)> {
+        let m = self.mass_matrix_sc(s, c);
         let mgg = m[(1, 1)];
         if mgg <= 1e-300 {
             return None;
         }
         let meff = m[(0, 0)] - m[(0, 1)] * m[(0, 1)] / mgg;
-        let rhs = 2.0 * (t0 - self.potential_energy(theta)) - k0 * k0 / mgg;
+        let rhs = 2.0 * (t0 - self.upright_energy() * c) - k0 * k0 / mgg;
         if meff <= 0.0 || rhs < 0.0 || !rhs.is_finite() {
             return None;
         }
