@@ -1,0 +1,202 @@
+//! The spherical foot placement estimator, Menga 2021 §5, eq. 21–28, solved by the
+//! bounded Levenberg–Marquardt of [`crate::lm`].
+//!
+//! Unknowns of the paper: θ_z⁻, θ_z⁺, γ⁻, θ⁻, θ⁺, ω⁻, α, α_z. Here eq. 21 and 23 are
+//! solved for (ω⁻, γ⁻) in closed form at each θ⁻ ([`Sip::rates_at`]), eq. 22 gives θ⁻
+//! from (α, α_z) in closed form ([`crate::landing_alpha`] inverted), eq. 24–26 are the
+//! impact of [`crate::impact()`]; what is left for the solver is the square system
+//! eq. 27 (TE⁺ = m g L) and eq. 28 (k^γ⁺ = 0) in x = (α, α_z), inside the box
+//! 2θ₀ ≤ α ≤ α_lim, |α_z| ≤ α_z,max. All of eq. 21–28 are re-evaluated at the answer
+//! (`max_equation_residual`).
+//!
+//! Ruling on θ_z⁻: eq. 21–28 are invariant under a rotation about z, so they leave
+//! θ_z⁻ (and the landing point's direction) free. It is fixed by the free flight before
+//! the impact: θ_z⁻ = θ_z0 + ∫ γ/ω dθ, and the time to impact t = ∫ dθ/ω, both by an
+//! 8-point Gauss–Legendre quadrature over θ = θ₀ + (θ⁻ − θ₀) s² (regular at ω₀ = 0).
+
+mod problem;
+mod types;
+
+use nalgebra::Vector2;
+
+use crate::error::{FpeError, Quantity, finite};
+use crate::lm::{self, LmStatus};
+use crate::math::{sqrt, tan};
+use crate::sip::{Sip, SipState, rot_z};
+use problem::Problem;
+pub use types::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
+
+/// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
+/// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
+/// the top or back; RK4, 10 ms steps, at most 1.5 s); that wait is included in
+/// `time_to_impact`. Errors only for unusable input; everything else is a status.
+pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeResult, FpeError> {
+    sip.validate()?;
+    settings.validate()?;
+    if !now.is_finite() {
+        return Err(FpeError::NotFinite(Quantity::Angle));
+    }
+    if !(now.theta >= 0.0 && now.theta < 1.2) {
+        return Err(FpeError::OutOfRange(Quantity::Angle));
+    }
+    let _ = finite(now.omega, Quantity::Rate)?;
+    let mut result = SfpeResult {
+        status: SfpeStatus::NotFalling,
+        step: SfpeStep::default(),
+        post_inertia: sip.inertia,
+        max_equation_residual: 0.0,
+        iterations: 0,
+    };
+    if now.theta == 0.0 && now.omega == 0.0 && now.gamma == 0.0 {
+        result.status = SfpeStatus::NoStepNeeded;
+        return Ok(result);
+    }
+    if now.theta == 0.0 && now.omega == 0.0 {
+        return Ok(result);
+    }
+    if now.omega < 0.0 {
+        // Moving towards the pivot: fly on (RK4, 10 ms, ≤ 1.5 s) until it falls away,
+        // over the top or back, then solve from there; the wait joins time_to_impact.
+        let Some((sip2, st, wait)) = advance_to_fall(sip, now) else {
+            return Ok(result);
+        };
+        let mut r = solve_falling(&sip2, &st, settings, result)?;
+        r.step.time_to_impact += wait;
+        return Ok(r);
+    }
+    solve_falling(sip, now, settings, result)
+}
+
+/// Flies the SIP until it falls away from upright (θ ω > 0); a state with θ < 0 is
+/// re-expressed with θ ≥ 0 (θ_z + π, the body inertia yawed by π with it).
+fn advance_to_fall(sip: &Sip, now: &SipState) -> Option<(Sip, SipState, f64)> {
+    let dt = 0.01;
+    let mut st = *now;
+    for n in 1..=150 {
+        st = crate::simulate::rk4(sip, &st, dt);
+        if !st.is_finite() || st.theta.abs() >= 1.2 {
+            return None;
+        }
+        if st.theta * st.omega > 0.0 {
+            let t = f64::from(n) * dt;
+            if st.theta > 0.0 {
+                return Some((*sip, st, t));
+            }
+            let flip = SipState {
+                theta_z: st.theta_z + core::f64::consts::PI,
+                theta: -st.theta,
+                gamma: st.gamma,
+                omega: -st.omega,
+            };
+            let inertia = crate::sip::inertia_in_leg_frame(&sip.inertia, core::f64::consts::PI);
+            return Some((Sip { inertia, ..*sip }, flip, t));
+        }
+    }
+    None
+}
+
+/// The SFPE for a pendulum falling away from upright (θ ≥ 0, ω ≥ 0).
+fn solve_falling(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    mut result: SfpeResult,
+) -> Result<SfpeResult, FpeError> {
+    let rest = SipState {
+        theta_z: 0.0,
+        ..*now
+    };
+    let p = Problem {
+        sip,
+        t0: sip.total_energy(&rest),
+        k0: sip.vertical_momentum(&rest),
+        theta0: now.theta,
+        tan0: tan(now.theta),
+        kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
+    };
+    let a_lo = 2.0 * now.theta;
+    let a_hi = settings.alpha_limit(sip.length);
+    let az = settings.max_alpha_z;
+    if a_lo >= a_hi {
+        result.status = SfpeStatus::BeyondStepBound;
+        return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
+    }
+    // Start: eq. 27 along α at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by a
+    // few Illinois steps (the LM then mostly has α_z and the last digits to find).
+    let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0)).x;
+    let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+    let a0 = if !(r_lo.is_finite() && r_hi.is_finite()) {
+        0.5 * (a_lo + a_hi)
+    } else if r_lo <= 0.0 {
+        a_lo
+    } else if r_hi >= 0.0 {
+        a_hi
+    } else {
+        crate::fpe2d::illinois(r1, a_lo, a_hi, r_lo, r_hi, 6)
+    };
+    let x0 = Vector2::new(a0, 0.0);
+    let out = lm::solve(
+        |x| p.residual(x),
+        x0,
+        Vector2::new(a_lo, -az),
+        Vector2::new(a_hi, az),
+        &settings.lm,
+    );
+    result.iterations = out.iterations;
+    let tol = settings.lm.tolerance;
+    result.status = match out.status {
+        LmStatus::Converged => SfpeStatus::OneStep,
+        _ if out.x.x >= a_hi - 1e-9 && out.r.x > tol => SfpeStatus::BeyondStepBound,
+        _ if out.x.x <= a_lo + 1e-9 && out.r.x < -tol => SfpeStatus::EnergyShort,
+        _ if out.x.y.abs() >= az - 1e-9 => SfpeStatus::MomentumUnbalanced,
+        _ => SfpeStatus::NoConvergence,
+    };
+    let mut r = finish(&p, now, out.x, result);
+    if r.status == SfpeStatus::OneStep && r.step.post.omega * r.step.post.theta >= 0.0 {
+        r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
+    }
+    Ok(r)
+}
+
+/// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals.
+fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResult) -> SfpeResult {
+    let Some((pre, imp)) = p.eval(&x) else {
+        result.status = SfpeStatus::NoConvergence;
+        return result;
+    };
+    let (dz, t) = p.flight(pre.theta);
+    let tz = now.theta_z + dz;
+    let rot = rot_z(tz);
+    let landing = rot * imp.new_pivot;
+    let sip = p.sip;
+    let e = sip.upright_energy();
+    let te = imp.kinetic_after + sip.potential_energy(pre.theta);
+    let kref = sip.mass * sip.length * sqrt(sip.gravity * sip.length);
+    let pre_w = SipState { theta_z: tz, ..pre };
+    let res = [
+        (sip.total_energy(&pre) - p.t0) / e,                     // eq. 21
+        sip.swing_foot_height(pre.theta, x.x, x.y) / sip.length, // eq. 22
+        (sip.vertical_momentum(&pre) - p.k0) / kref,             // eq. 23
+        (te - e) / e,                                            // eq. 27
+        imp.vertical_momentum_after / kref,                      // eq. 28
+    ];
+    result.max_equation_residual = res.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
+    result.post_inertia = imp.post_inertia;
+    result.step = SfpeStep {
+        alpha: x.x,
+        alpha_z: x.y,
+        pre: pre_w,
+        post: SipState {
+            theta_z: imp.post.theta_z + tz,
+            ..imp.post
+        },
+        landing,
+        step_length: crate::math::hypot(landing.x, landing.y),
+        time_to_impact: t,
+        energy_after: te,
+        energy_loss: imp.energy_loss(),
+        vertical_momentum_after: imp.vertical_momentum_after,
+        impulse: rot * imp.impulse,
+    };
+    result
+}

@@ -1,0 +1,194 @@
+//! The reduced SFPE problem: eq. 21–23 in closed form, the lean residual of eq. 27–28
+//! and the free-flight quadrature that fixes θ_z⁻ and the time to impact.
+
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+
+use crate::impact::{Impact, impact};
+use crate::math::{atan, cos, sin, sqrt, tan};
+use crate::sip::{Sip, SipState};
+
+/// Gauss–Legendre nodes and weights on [0, 1], 8 points.
+const GL8: [(f64, f64); 8] = {
+    const X: [f64; 4] = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    const W: [f64; 4] = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    let mut t = [(0.0, 0.0); 8];
+    let mut i = 0;
+    while i < 4 {
+        t[2 * i] = (0.5 * (1.0 - X[i]), 0.5 * W[i]);
+        t[2 * i + 1] = (0.5 * (1.0 + X[i]), 0.5 * W[i]);
+        i += 1;
+    }
+    t
+};
+
+/// The problem data shared by the residual evaluations.
+pub(super) struct Problem<'a> {
+    pub(super) sip: &'a Sip,
+    pub(super) t0: f64,
+    pub(super) k0: f64,
+    pub(super) theta0: f64,
+    /// tan θ₀, the floor of tan θ⁻.
+    pub(super) tan0: f64,
+    /// m L √(gL) (kg m²/s), the scale of eq. 28's residual.
+    pub(super) kref: f64,
+}
+
+impl Problem<'_> {
+    /// θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z.
+    fn theta_pre(alpha: f64, alpha_z: f64) -> f64 {
+        atan(tan(0.5 * alpha) / cos(alpha_z))
+    }
+
+    /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z).
+    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact)> {
+        let th = Self::theta_pre(x.x, x.y).max(self.theta0);
+        let (w, g) = self.sip.rates_at(th, self.t0, self.k0, 1.0)?;
+        let pre = SipState {
+            theta_z: 0.0,
+            theta: th,
+            gamma: g,
+            omega: w,
+        };
+        Some((pre, impact(self.sip, &pre, x.x, x.y)?))
+    }
+
+    /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`impact()`] in the
+    /// pre-impact heading frame (θ_z⁻ = 0), four transcendentals per call:
+    /// tan θ⁻ = tan(α/2)/cos α_z; k^γ⁺ = ẑ·H_B⁻ (the γ row of P⁺u⁺ = Sᵀ𝕄ν⁻);
+    /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both.
+    pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        let nan = Vector2::repeat(f64::NAN);
+        let sip = self.sip;
+        let (sa, ca) = (sin(x.x), cos(x.x));
+        let (sz, cz) = (sin(x.y), cos(x.y));
+        let t = (sa / (1.0 + ca) / cz).max(self.tan0);
+        let c = 1.0 / sqrt(1.0 + t * t);
+        let s = t * c;
+        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
+            return nan;
+        };
+        let ry = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
+        let iw = ry * sip.inertia * ry.transpose();
+        let l = sip.length;
+        let r_ag = Vector3::new(s * l, 0.0, c * l);
+        let r_bg = ry * Vector3::new(-sa * cz, -sa * sz, ca) * l;
+        let w_pre = Vector3::new(0.0, w, g);
+        let v_pre = w_pre.cross(&r_ag);
+        let rh = crate::math::hypot(r_bg.x, r_bg.y);
+        let y2 = if rh > 0.0 {
+            Vector3::new(-r_bg.y / rh, r_bg.x / rh, 0.0)
+        } else {
+            Vector3::y()
+        };
+        let z = Vector3::z();
+        let m = sip.mass;
+        let sv = [y2.cross(&r_bg), z.cross(&r_bg)];
+        let sw = [y2, z];
+        let dot = |i: usize, v: &Vector3<f64>, wv: &Vector3<f64>| {
+            m * sv[i].dot(v) + sw[i].dot(&(iw * wv))
+        };
+        let p = Matrix2::new(
+            dot(0, &sv[0], &sw[0]),
+            dot(0, &sv[1], &sw[1]),
+            dot(1, &sv[0], &sw[0]),
+            dot(1, &sv[1], &sw[1]),
+        );
+        let rhs = Vector2::new(dot(0, &v_pre, &w_pre), dot(1, &v_pre, &w_pre));
+        let Some(u) = crate::impact::solve2(&p, &rhs) else {
+            return nan;
+        };
+        let e = sip.upright_energy();
+        let te = 0.5 * u.dot(&rhs) + e * c;
+        Vector2::new((te - e) / e, rhs.y / self.kref)
+    }
+
+    /// (θ_z⁻ − θ_z0, time to impact) by quadrature of γ/ω and 1/ω over θ.
+    pub(super) fn flight(&self, theta_pre: f64) -> (f64, f64) {
+        let d = theta_pre - self.theta0;
+        let (mut dz, mut t) = (0.0, 0.0);
+        for &(s, w) in &GL8 {
+            let th = self.theta0 + d * s * s;
+            if let Some((om, ga)) = self.sip.rates_at(th, self.t0, self.k0, 1.0)
+                && om > 0.0
+            {
+                dz += w * 2.0 * d * s * ga / om;
+                t += w * 2.0 * d * s / om;
+            }
+        }
+        (dz, t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::{FpeError, Quantity};
+    use crate::sfpe::SfpeSettings;
+    use crate::sip::STANDARD_GRAVITY;
+
+    #[test]
+    fn lean_residual_equals_the_full_impact() {
+        // Two formulations of eq. 27–28: the lean heading-frame residual and the full
+        // impact of `impact()` at the same (α, α_z).
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let now = SipState {
+            theta_z: 0.0,
+            theta: 0.1,
+            gamma: 0.2,
+            omega: 0.7,
+        };
+        let p = Problem {
+            sip: &sip,
+            t0: sip.total_energy(&now),
+            k0: sip.vertical_momentum(&now),
+            theta0: 0.1,
+            tan0: tan(0.1),
+            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
+        };
+        for x in [
+            Vector2::new(0.3, 0.0),
+            Vector2::new(0.5, 0.2),
+            Vector2::new(0.7, -0.4),
+        ] {
+            let (pre, imp) = p.eval(&x).unwrap();
+            let e = sip.upright_energy();
+            let full = Vector2::new(
+                (imp.kinetic_after + sip.potential_energy(pre.theta) - e) / e,
+                imp.vertical_momentum_after / p.kref,
+            );
+            assert!(
+                (p.residual(&x) - full).amax() < 1e-12,
+                "{x:?}: {:?} vs {full:?}",
+                p.residual(&x)
+            );
+        }
+    }
+
+    #[test]
+    fn bad_settings_name_the_field() {
+        let s = SfpeSettings {
+            max_alpha_z: 2.0,
+            ..SfpeSettings::default()
+        };
+        assert_eq!(s.validate(), Err(FpeError::OutOfRange(Quantity::MaxAlphaZ)));
+        let s = SfpeSettings {
+            max_step_length: f64::NAN,
+            ..SfpeSettings::default()
+        };
+        assert_eq!(
+            s.validate(),
+            Err(FpeError::NotFinite(Quantity::MaxStepLength))
+        );
+    }
+}
