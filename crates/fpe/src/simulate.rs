@@ -34,6 +34,8 @@ pub struct SimSettings {
     pub rest_gamma: f64,
     /// "Fallen": |θ| above this (rad), default 1.0 rad.
     pub fallen_theta: f64,
+    /// "Stays up": |θ| below this at the end of the horizon (rad), default 0.1 rad.
+    pub stay_theta: f64,
 }
 
 impl Default for SimSettings {
@@ -46,6 +48,7 @@ impl Default for SimSettings {
             rest_omega: 0.05,
             rest_gamma: 0.05,
             fallen_theta: 1.0,
+            stay_theta: 0.1,
         }
     }
 }
@@ -60,6 +63,7 @@ impl SimSettings {
         positive(self.rest_omega, Quantity::Rate)?;
         positive(self.rest_gamma, Quantity::Rate)?;
         positive(self.fallen_theta, Quantity::Angle)?;
+        positive(self.stay_theta, Quantity::Angle)?;
         Ok(())
     }
 }
@@ -198,7 +202,8 @@ pub struct StepOutcome {
     pub post: SipState,
     /// New pivot relative to the old (m, world).
     pub new_pivot: Vector3<f64>,
-    /// The pendulum entered the rest box (|θ|, |ω|, |γ| below the tolerances).
+    /// The pendulum entered the rest box (|θ|, |ω|, |γ| below the tolerances) and was
+    /// still within `stay_theta` of upright at the end of the horizon.
     pub came_to_rest: bool,
     /// Time after the impact when it did (s).
     pub rest_time: f64,
@@ -282,6 +287,7 @@ pub fn simulate_step(
         st = rk4(&sip2, &st, s.dt);
     }
     out.last = st;
+    out.came_to_rest &= !out.fell && st.theta.abs() < s.stay_theta;
     Ok(out)
 }
 
