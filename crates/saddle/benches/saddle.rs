@@ -10,7 +10,10 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3};
-use poise_saddle::{SaddleFrame, SaddleInput, SaddleSpace};
+use poise_saddle::{
+    BaseOfSupport, DEFAULT_HEEL_TO_COP, Margin, STANDARD_GRAVITY, SaddleError, SaddleFrame,
+    SaddleInput, SaddleSpace, Side, natural_frequency, xcom,
+};
 
 /// Tiseo et al. 2018 §4.3: 0.82 ms per MoS (MATLAB, i7-4710HQ).
 const TISEO_MOS_S: f64 = 0.82e-3;
@@ -57,6 +60,40 @@ fn postures() -> Vec<SaddleInput> {
         .collect()
 }
 
+/// Exactly the issue's quantity: the saddle frame (eq. 1, A.2–A.5) and the signed
+/// margins of the CoM and of the XCoM to the BoS border (eq. 9), from the public
+/// building blocks, with ω0 from the supporting leg as in `SaddleSpace::default()`.
+fn frame_and_margins(p: &SaddleInput) -> Result<[Margin; 2], SaddleError> {
+    let frame = SaddleFrame::new(p.left, p.right, p.h_left, p.h_right, 1e-3)?;
+    let c = p.com.xy();
+    let c_ss = frame.to_saddle(c);
+    let l = if Side::of_y_ss(c_ss.y) == Side::Left {
+        p.h_left
+    } else {
+        p.h_right
+    };
+    let x_ss = frame.to_saddle(xcom(
+        c,
+        p.com_velocity.xy(),
+        natural_frequency(STANDARD_GRAVITY, l),
+    ));
+    Ok(BaseOfSupport::new(&frame, DEFAULT_HEEL_TO_COP).margins(&frame, c_ss, x_ss))
+}
+
+/// Fastest and median batch time per sample (s) of `f` over all postures.
+fn batches(inputs: &[SaddleInput], mut f: impl FnMut(&SaddleInput)) -> (f64, f64) {
+    let mut per_sample = Vec::with_capacity(2000);
+    for _ in 0..2000 {
+        let t0 = Instant::now();
+        for p in inputs {
+            f(black_box(p));
+        }
+        per_sample.push(t0.elapsed().as_secs_f64() / inputs.len() as f64);
+    }
+    per_sample.sort_by(f64::total_cmp);
+    (per_sample[0], per_sample[per_sample.len() / 2])
+}
+
 fn bench(c: &mut Criterion) {
     let inputs = postures();
     let space = SaddleSpace::default();
@@ -65,6 +102,13 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
 
+    let mut k = 0usize;
+    group.bench_function("frame + CoM/XCoM margins", |b| {
+        b.iter(|| {
+            k = (k + 1) % POSTURES;
+            black_box(frame_and_margins(black_box(&inputs[k])))
+        })
+    });
     let mut i = 0usize;
     group.bench_function("evaluate (frame + potential + CoM/XCoM margins)", |b| {
         b.iter(|| {
@@ -82,29 +126,30 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
 
-    // Our own median over the same postures, for the ratio line (criterion's estimate is
-    // in its report above; this is the same quantity measured in batches of POSTURES).
-    let mut per_sample = Vec::with_capacity(2000);
-    for _ in 0..2000 {
-        let t0 = Instant::now();
-        for p in &inputs {
-            let _ = black_box(space.evaluate(black_box(p)));
-        }
-        per_sample.push(t0.elapsed().as_secs_f64() / POSTURES as f64);
-    }
-    per_sample.sort_by(f64::total_cmp);
-    let median = per_sample[per_sample.len() / 2];
-    // On a shared, loaded machine the median includes preemption; the fastest batch is
-    // the better estimate of the unloaded cost. Both are printed.
-    let fastest = per_sample[0];
-    eprintln!(
-        "saddle: evaluate (frame + potential + CoM/XCoM margins) over {POSTURES} seeded postures: \
-         batch median {:.1} ns, fastest batch {:.1} ns per sample; Tiseo 2018 (MATLAB) 0.82 ms \
-         per MoS → {:.0}× (median) / {:.0}× (fastest) faster",
-        median * 1e9,
-        fastest * 1e9,
-        TISEO_MOS_S / median,
-        TISEO_MOS_S / fastest
+    // Batch timings over the same postures, for the ratio lines. On a shared, loaded
+    // machine criterion's per-iteration estimate includes preemption; a batch of 1024
+    // samples (~0.2 ms) mostly runs inside one time slice, so its median and fastest
+    // batch are closer to the unloaded cost. Both are printed.
+    let report = |what: &str, (fastest, median): (f64, f64)| {
+        eprintln!(
+            "saddle: {what}: batch median {:.1} ns, fastest {:.1} ns per sample; \
+             vs Tiseo 2018 (MATLAB, 0.82 ms per MoS): {:.0}x faster (median)",
+            median * 1e9,
+            fastest * 1e9,
+            TISEO_MOS_S / median
+        );
+    };
+    report(
+        "frame + CoM/XCoM margins",
+        batches(&inputs, |p| {
+            let _ = black_box(frame_and_margins(p));
+        }),
+    );
+    report(
+        "evaluate (frame, potential, CoM/XCoM in SS, both margins)",
+        batches(&inputs, |p| {
+            let _ = black_box(space.evaluate(p));
+        }),
     );
 }
 

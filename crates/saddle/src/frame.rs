@@ -75,10 +75,12 @@ impl SaddleFrame {
                 distance: cop_distance,
             });
         }
-        let y_axis = d / cop_distance;
+        // One division, then products: divisions are the slow part of this function.
+        let inv_d = 1.0 / cop_distance;
+        let y_axis = d * inv_d;
         let x_axis = Vector2::new(y_axis.y, -y_axis.x);
         // Eq. A.2 on the segment p_R + t·d, divided through by D² (see the module doc).
-        let t = 0.5 + (h_right * h_right - h_left * h_left) / (2.0 * cop_distance * cop_distance);
+        let t = 0.5 + 0.5 * (h_right * h_right - h_left * h_left) * (inv_d * inv_d);
         let origin = right + d * t;
         if !(t.is_finite() && origin.x.is_finite() && origin.y.is_finite()) {
             return Err(SaddleError::OutOfRange(Quantity::LeftLegLength));

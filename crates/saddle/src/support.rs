@@ -160,11 +160,35 @@ impl Border {
     #[inline]
     fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
         let q = Vector2::new(p.x.abs(), p.y);
-        let n = math::sqrt(q.x * q.x + q.y * q.y);
-        let inv_n = if n > 0.0 { 1.0 / n } else { 0.0 };
         let (r, sign, half_width, rim) = self.halves[usize::from(q.y < 0.0)];
-        let mut best = Nearest::new();
-        best.offer(q, arc_point(q, inv_n, r, sign, half_width, rim));
+        let n = math::sqrt(q.x * q.x + q.y * q.y);
+        // The arc: q's radial projection r·q/|q| when it falls on the arc (same side of
+        // y = 0 — guaranteed by the choice of half — and r·q.x ≤ w·|q|), at distance
+        // |n − r|; else its rim end (w, rim). The point itself is only divided out if
+        // the arc wins.
+        let radial = n > 0.0 && r * q.x <= half_width * n;
+        let mut best = if radial {
+            Nearest {
+                point: Vector2::zeros(),
+                dist2: (n - r) * (n - r),
+                radial: true,
+            }
+        } else if n == 0.0 {
+            // q = 0: every arc point is at distance r. Take the apex.
+            Nearest {
+                point: Vector2::new(0.0, r * sign),
+                dist2: r * r,
+                radial: false,
+            }
+        } else {
+            // Outside the arc's range (or NaN, which then propagates to the distance).
+            let end = Vector2::new(half_width, rim);
+            Nearest {
+                point: end,
+                dist2: (q - end).norm_squared(),
+                radial: false,
+            }
+        };
         if r > self.dh {
             let (y0, y1) = if sign > 0.0 { (0.0, rim) } else { (rim, 0.0) };
             best.offer(q, Vector2::new(self.dh, clamp(q.y, y0, y1)));
@@ -172,12 +196,9 @@ impl Border {
         if self.hi > self.lo {
             best.offer(q, Vector2::new(clamp(q.x, self.lo, self.hi), 0.0));
         }
-        let x = if p.x < 0.0 {
-            -best.point.x
-        } else {
-            best.point.x
-        };
-        (Vector2::new(x, best.point.y), math::sqrt(best.dist2))
+        let point = if best.radial { q * (r / n) } else { best.point };
+        let x = if p.x < 0.0 { -point.x } else { point.x };
+        (Vector2::new(x, point.y), math::sqrt(best.dist2))
     }
 }
 
@@ -185,23 +206,19 @@ impl Border {
 struct Nearest {
     point: Vector2<f64>,
     dist2: f64,
+    /// The best so far is the arc's radial projection (its point not yet computed).
+    radial: bool,
 }
 
 impl Nearest {
-    fn new() -> Self {
-        Self {
-            point: Vector2::zeros(),
-            dist2: f64::INFINITY,
-        }
-    }
-
     #[inline]
     fn offer(&mut self, p: Vector2<f64>, q: Vector2<f64>) {
         let d2 = (p - q).norm_squared();
-        // A NaN candidate never wins (all-NaN leaves ∞, which evaluate reports).
+        // A NaN candidate never wins.
         if d2 < self.dist2 {
             self.point = q;
             self.dist2 = d2;
+            self.radial = false;
         }
     }
 }
@@ -216,35 +233,12 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
-/// Nearest point to `q` (with q.x ≥ 0, `inv_n` = 1/|q|, 0 for q = 0) on the arc of radius `r` about the
-/// origin on the half `sign·y ≥ 0` with |x| ≤ `half_width`; `rim` is the y of its end.
-#[inline]
-fn arc_point(
-    q: Vector2<f64>,
-    inv_n: f64,
-    r: f64,
-    sign: f64,
-    half_width: f64,
-    rim: f64,
-) -> Vector2<f64> {
-    if inv_n > 0.0 {
-        let on = q * (r * inv_n);
-        if on.y * sign >= 0.0 && on.x <= half_width {
-            return on;
-        }
-        // Outside the arc's angular range: with q.x ≥ 0 the end (w, rim) is nearest.
-        return Vector2::new(half_width, rim);
-    }
-    // q = 0: every arc point is at distance r. Take the apex.
-    Vector2::new(0.0, r * sign)
-}
-
 /// Hof's extrapolated CoM, XCoM = c + v/ω0 with ω0 = sqrt(g/l) (Hof et al. 2005), on the
 /// ground plane. `com_xy` (m), `vel_xy` (m/s), `omega0` (1/s).
 #[must_use]
 #[inline]
 pub fn xcom(com_xy: Vector2<f64>, vel_xy: Vector2<f64>, omega0: f64) -> Vector2<f64> {
-    com_xy + vel_xy / omega0
+    com_xy + vel_xy * (1.0 / omega0)
 }
 
 /// ω0 = sqrt(g/l) (1/s) for a pendulum of length l (m) under gravity g (m/s²).
