@@ -90,10 +90,21 @@ pub fn zyx_branches(r: &Matrix3<f64>) -> ZyxBranches {
     }
 }
 
-/// The principal ZYX angles of `r` (see [`zyx_branches`]).
+/// The principal ZYX angles of `r` (see [`zyx_branches`]). On the principal branch
+/// cos ψ1 > 0, so Algorithm 1's divisions by cos ψ1 do not change the atan2 results and
+/// are skipped.
 #[must_use]
 pub fn zyx_from_rotation(r: &Matrix3<f64>) -> Zyx {
-    zyx_branches(r).principal
+    let r31 = r[(2, 0)];
+    if r31.abs() < 1.0 - GIMBAL_TOLERANCE {
+        Zyx {
+            yaw: math::atan2(r[(1, 0)], r[(0, 0)]),
+            pitch: -math::asin_clamped(r31),
+            roll: math::atan2(r[(2, 1)], r[(2, 2)]),
+        }
+    } else {
+        zyx_branches(r).principal
+    }
 }
 
 /// Skew-symmetric matrix [v]ₓ, thesis eq. 8.9.
@@ -130,6 +141,23 @@ pub fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Result<Matrix3<f6
         let axis = a.cross(&least).normalize();
         Ok(2.0 * axis * axis.transpose() - Matrix3::identity())
     }
+}
+
+/// [`zyx_rate_matrix`] straight from the rotation matrix, without trigonometric calls:
+/// sin pitch = −R₃₁, cos pitch = √(R₁₁² + R₂₁²), cos/sin yaw = R₁₁/cos pitch, R₂₁/cos pitch
+/// (at the lock yaw = 0, as in Algorithm 1, and cos pitch is clamped to `min_cos`).
+#[must_use]
+pub fn zyx_rate_matrix_from_rotation(r: &Matrix3<f64>, min_cos: f64) -> Matrix3<f64> {
+    let sp = -r[(2, 0)];
+    let cp_true = math::sqrt(r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]);
+    let (cy, sy) = if cp_true > 1e-300 {
+        (r[(0, 0)] / cp_true, r[(1, 0)] / cp_true)
+    } else {
+        (1.0, 0.0)
+    };
+    let cp = cp_true.max(min_cos);
+    let t = sp / cp;
+    Matrix3::new(t * cy, t * sy, 1.0, -sy, cy, 0.0, cy / cp, sy / cp, 0.0)
 }
 
 /// ZYX angle rates from an angular velocity ω (world frame): φ̇ = E(φ)⁻¹ ω with

@@ -243,10 +243,10 @@ impl Biped {
         }
     }
 
-    /// Forward kinematics of one leg from the pelvis (CoG) frame: every joint frame, the
-    /// meta, heel and toe (product of homogeneous transforms, thesis eq. 8.30).
+    /// The six joint frames and the meta of one leg in the pelvis frame (the part of
+    /// [`Self::leg_frames`] that the IK needs).
     #[must_use]
-    pub fn leg_frames(&self, side: Side, q: &LegJoints) -> LegFrames {
+    pub fn leg_chain(&self, side: Side, q: &LegJoints) -> ([Pose; 6], Pose) {
         let a = q.to_array();
         let mut joints = [Pose::IDENTITY; 6];
         let mut t = Pose::IDENTITY;
@@ -255,7 +255,18 @@ impl Biped {
             t.rotation = axis.post_rotate(&t.rotation, a[k]);
             *frame = t;
         }
-        let meta = t.compose(&Pose::from_translation(self.meta_offset()));
+        let meta = Pose {
+            rotation: t.rotation,
+            translation: t.transform_point(&self.meta_offset()),
+        };
+        (joints, meta)
+    }
+
+    /// Forward kinematics of one leg from the pelvis (CoG) frame: every joint frame, the
+    /// meta, heel and toe (product of homogeneous transforms, thesis eq. 8.30).
+    #[must_use]
+    pub fn leg_frames(&self, side: Side, q: &LegJoints) -> LegFrames {
+        let (joints, meta) = self.leg_chain(side, q);
         let heel = meta.compose(&Pose::from_translation(
             self.support_offset(SupportPoint::Heel),
         ));

@@ -29,47 +29,56 @@ enum Bound {
     Fixed,
 }
 
-/// Solves `m y = b` in place by Cholesky (m is overwritten by L). Returns the smallest
-/// pivot L_ii², or None if a pivot is not positive (m not positive definite).
+/// Dot product of two equal-length slices, with four independent accumulators so the
+/// additions do not form one serial dependency chain (the Cholesky is latency-bound).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// Solves `l y = b` by Cholesky, `l` holding the lower triangle row-major on entry and
+/// L on return. Returns y and the smallest pivot L_ii², or None if a pivot is not
+/// positive (not positive definite, NaN).
 pub(crate) fn cholesky_solve<const N: usize>(
-    m: &mut SMatrix<f64, N, N>,
-    b: &mut SVector<f64, N>,
-) -> Option<f64> {
+    l: &mut [[f64; N]; N],
+    b: &[f64; N],
+) -> Option<([f64; N], f64)> {
     let mut min_pivot = f64::INFINITY;
     for j in 0..N {
-        let mut d = m[(j, j)];
-        for k in 0..j {
-            d -= m[(j, k)] * m[(j, k)];
-        }
+        let (done, rest) = l.split_at_mut(j + 1);
+        let lj = done.last_mut()?;
+        let d = lj[j] - dot(&lj[..j], &lj[..j]);
         if !(d > 0.0 && d.is_finite()) {
             return None;
         }
         min_pivot = min_pivot.min(d);
-        let l = crate::math::sqrt(d);
-        m[(j, j)] = l;
-        for i in (j + 1)..N {
-            let mut s = m[(i, j)];
-            for k in 0..j {
-                s -= m[(i, k)] * m[(j, k)];
-            }
-            m[(i, j)] = s / l;
+        let ljj = crate::math::sqrt(d);
+        lj[j] = ljj;
+        for li in rest.iter_mut() {
+            li[j] = (li[j] - dot(&li[..j], &lj[..j])) / ljj;
         }
     }
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= m[(i, k)] * b[k];
-        }
-        b[i] = s / m[(i, i)];
+    let mut y = [0.0f64; N];
+    for (i, li) in l.iter().enumerate() {
+        y[i] = (b[i] - dot(&li[..i], &y[..i])) / li[i];
     }
     for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s -= m[(k, i)] * b[k];
+        let mut s = y[i];
+        for (k, lk) in l.iter().enumerate().skip(i + 1) {
+            s -= lk[i] * y[k];
         }
-        b[i] = s / m[(i, i)];
+        y[i] = s / l[i][i];
     }
-    Some(min_pivot)
+    Some((y, min_pivot))
 }
 
 /// Solves H y = g with the variables in `state` ≠ Free held at `x`.
@@ -79,23 +88,40 @@ fn reduced_solve<const N: usize>(
     x: &SVector<f64, N>,
     state: &[Bound; N],
 ) -> Option<(SVector<f64, N>, f64)> {
-    let mut m = *h;
-    let mut b = *g;
-    for i in 0..N {
-        if state[i] != Bound::Free {
-            for r in 0..N {
-                if state[r] == Bound::Free {
-                    b[r] -= h[(r, i)] * x[i];
-                }
-                m[(r, i)] = 0.0;
-                m[(i, r)] = 0.0;
+    let mut l = [[0.0f64; N]; N];
+    let mut b = [0.0f64; N];
+    if state.iter().all(|s| *s == Bound::Free) {
+        // Fast path (no bound active): the lower triangle of H and g as they are.
+        for (i, row) in l.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate().take(i + 1) {
+                *v = h[(i, j)];
             }
-            m[(i, i)] = 1.0;
+            b[i] = g[i];
+        }
+        let (y, p) = cholesky_solve(&mut l, &b)?;
+        return Some((SVector::from(y), p));
+    }
+    for i in 0..N {
+        if state[i] == Bound::Free {
+            let mut bi = g[i];
+            for (j, v) in l[i].iter_mut().enumerate().take(i + 1) {
+                if state[j] == Bound::Free {
+                    *v = h[(i, j)];
+                }
+            }
+            for j in 0..N {
+                if state[j] != Bound::Free {
+                    bi -= h[(i, j)] * x[j];
+                }
+            }
+            b[i] = bi;
+        } else {
+            l[i][i] = 1.0;
             b[i] = x[i];
         }
     }
-    let p = cholesky_solve(&mut m, &mut b)?;
-    Some((b, p))
+    let (y, p) = cholesky_solve(&mut l, &b)?;
+    Some((SVector::from(y), p))
 }
 
 /// min ½ xᵀHx − gᵀx subject to lo ≤ x ≤ hi (requires lo ≤ hi; an entry with lo = hi is

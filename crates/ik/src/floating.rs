@@ -184,21 +184,19 @@ impl FloatingState {
             translation: self.anchor - r2 * s,
         };
         // Stance leg, computed pelvis → foot, then inverted.
-        let stance = biped.leg_frames(self.support.side, &self.stance_leg());
-        let cog = f1.compose(&stance.meta.inverse());
-        for (k, (jf, ax)) in stance.joints.iter().zip(LEG_AXES).enumerate() {
-            let w = cog.compose(jf);
-            axes[stance_index(k)] = w.rotation * ax.unit();
-            origins[stance_index(k)] = w.translation;
+        let stance = biped.leg_chain(self.support.side, &self.stance_leg());
+        let cog = f1.compose(&stance.1.inverse());
+        for (k, (jf, ax)) in stance.0.iter().zip(LEG_AXES).enumerate() {
+            axes[stance_index(k)] = cog.rotation * jf.rotation.column(ax as usize);
+            origins[stance_index(k)] = cog.transform_point(&jf.translation);
         }
         // Swing leg.
-        let swing = biped.leg_frames(self.support.side.other(), &self.swing_leg());
-        for (k, (jf, ax)) in swing.joints.iter().zip(LEG_AXES).enumerate() {
-            let w = cog.compose(jf);
-            axes[swing_index(k)] = w.rotation * ax.unit();
-            origins[swing_index(k)] = w.translation;
+        let swing = biped.leg_chain(self.support.side.other(), &self.swing_leg());
+        for (k, (jf, ax)) in swing.0.iter().zip(LEG_AXES).enumerate() {
+            axes[swing_index(k)] = cog.rotation * jf.rotation.column(ax as usize);
+            origins[swing_index(k)] = cog.transform_point(&jf.translation);
         }
-        let f2 = cog.compose(&swing.meta);
+        let f2 = cog.compose(&swing.1);
         Kinematics {
             cog,
             f1,

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-use crate::angles::{zyx_from_rotation, zyx_rate_matrix};
+use crate::angles::{zyx_from_rotation, zyx_rate_matrix_from_rotation};
 use crate::floating::{DOF, FloatingState, Kinematics, joint};
 use crate::pose::Pose;
 use crate::{Biped, math};
@@ -75,6 +75,19 @@ pub fn forward(biped: &Biped, state: &FloatingState) -> TaskVector {
     task_vector(state, &state.kinematics(biped)).0
 }
 
+/// Number of leading columns that can be non-zero in task row `row` (the CoG rows do
+/// not depend on the swing leg, the F1 rows only on the support rotations); the knee
+/// rows have a single 1 and report 0.
+#[must_use]
+pub const fn row_support(row: usize) -> usize {
+    match row {
+        0..=5 => 9,
+        6..=8 => 3,
+        9..=14 => DOF,
+        _ => 0,
+    }
+}
+
 /// Which frames each joint moves: (CoG, F1, F2) and the sign of its effect (stance-leg
 /// joints are traversed against their anatomical direction, so they turn the pelvis by −θ̇).
 fn column_kind(j: usize) -> (bool, bool, bool, f64) {
@@ -88,37 +101,39 @@ fn column_kind(j: usize) -> (bool, bool, bool, f64) {
 /// The analytic Jacobian J_A = ∂K/∂θ (eq. 8.32), 17 × 15, written into `jac`: for joint
 /// j with world axis a and origin o, the angular velocity column is ±a and the linear
 /// velocity of a point p is ±a × (p − o); angular rows are mapped to ZYX-angle rates
-/// with [`zyx_rate_matrix`] at the frame's current angles (eq. 8.33). `x` must be
-/// [`task_vector`] of the same kinematics.
-pub fn jacobian_into(k: &Kinematics, x: &TaskVector, jac: &mut Jacobian) {
-    let angles = |row: usize| crate::Zyx {
-        yaw: x[row],
-        pitch: x[row + 1],
-        roll: x[row + 2],
+/// with [`crate::angles::zyx_rate_matrix`] at the frame's current angles (eq. 8.33),
+/// evaluated from the rotation matrices directly.
+pub fn jacobian_into(k: &Kinematics, jac: &mut Jacobian) {
+    let e_cog: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.cog.rotation, GIMBAL_MIN_COS);
+    let e_f1: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.f1.rotation, GIMBAL_MIN_COS);
+    let e_f2: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.f2.rotation, GIMBAL_MIN_COS);
+    *jac = Jacobian::zeros();
+    // Write each 3-vector into its column directly (column-major storage: the three rows
+    // of a block are adjacent).
+    let put = |jac: &mut Jacobian, row: usize, col: usize, v: &Vector3<f64>| {
+        jac[(row, col)] = v.x;
+        jac[(row + 1, col)] = v.y;
+        jac[(row + 2, col)] = v.z;
     };
-    let e_cog: Matrix3<f64> = zyx_rate_matrix(&angles(task::COG_ANGLES), GIMBAL_MIN_COS);
-    let e_f1: Matrix3<f64> = zyx_rate_matrix(&angles(task::F1_ANGLES), GIMBAL_MIN_COS);
-    let e_f2: Matrix3<f64> = zyx_rate_matrix(&angles(task::F2_ANGLES), GIMBAL_MIN_COS);
-    jac.fill(0.0);
     for j in 0..DOF {
         let (cog, f1, f2, sign) = column_kind(j);
         let a: Vector3<f64> = k.axes[j] * sign;
         let o = k.origins[j];
         if cog {
-            jac.fixed_view_mut::<3, 1>(task::COG_ANGLES, j)
-                .copy_from(&(e_cog * a));
-            jac.fixed_view_mut::<3, 1>(task::COG_POSITION, j)
-                .copy_from(&a.cross(&(k.cog.translation - o)));
+            put(jac, task::COG_ANGLES, j, &(e_cog * a));
+            put(
+                jac,
+                task::COG_POSITION,
+                j,
+                &a.cross(&(k.cog.translation - o)),
+            );
         }
         if f1 {
-            jac.fixed_view_mut::<3, 1>(task::F1_ANGLES, j)
-                .copy_from(&(e_f1 * a));
+            put(jac, task::F1_ANGLES, j, &(e_f1 * a));
         }
         if f2 {
-            jac.fixed_view_mut::<3, 1>(task::F2_ANGLES, j)
-                .copy_from(&(e_f2 * a));
-            jac.fixed_view_mut::<3, 1>(task::F2_POSITION, j)
-                .copy_from(&a.cross(&(k.f2.translation - o)));
+            put(jac, task::F2_ANGLES, j, &(e_f2 * a));
+            put(jac, task::F2_POSITION, j, &a.cross(&(k.f2.translation - o)));
         }
     }
     jac[(task::KNEE1, joint::STANCE_KNEE)] = 1.0;
@@ -129,9 +144,8 @@ pub fn jacobian_into(k: &Kinematics, x: &TaskVector, jac: &mut Jacobian) {
 #[must_use]
 pub fn jacobian(biped: &Biped, state: &FloatingState) -> Jacobian {
     let k = state.kinematics(biped);
-    let (x, _) = task_vector(state, &k);
     let mut j = Jacobian::zeros();
-    jacobian_into(&k, &x, &mut j);
+    jacobian_into(&k, &mut j);
     j
 }
 

@@ -16,7 +16,7 @@ pub(crate) fn cos(x: f64) -> f64 {
 /// Sine and cosine together, rad → (1, 1).
 #[inline]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    (libm::sin(x), libm::cos(x))
+    libm::sincos(x)
 }
 
 /// Four-quadrant arctangent of y/x, → rad in (−π, π].

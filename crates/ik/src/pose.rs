@@ -92,15 +92,16 @@ impl Pose {
     }
 }
 
-/// A canonical rotation axis of a revolute joint (in the joint's own frame).
+/// A canonical rotation axis of a revolute joint (in the joint's own frame); `as usize`
+/// is its column index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Axis {
     /// Roll, about x.
-    X,
+    X = 0,
     /// Pitch, about y.
-    Y,
+    Y = 1,
     /// Yaw, about z.
-    Z,
+    Z = 2,
 }
 
 impl Axis {

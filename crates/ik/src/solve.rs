@@ -17,8 +17,11 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::boxqp::{BoxQpReport, solve_box_qp};
+use crate::floating::joint;
 use crate::floating::{DOF, FloatingState, JointVector, leg_joint_of};
-use crate::jacobian::{Jacobian, TASKS, TaskVector, jacobian_into, task, task_error, task_vector};
+use crate::jacobian::{
+    Jacobian, TASKS, TaskVector, jacobian_into, row_support, task, task_error, task_vector,
+};
 use crate::{Biped, IkError, IkSettings, JointLimit, Support};
 
 /// The reference of one sample: x_ref and ẋ_ref (eq. 8.40), in [`task`] order.
@@ -112,6 +115,21 @@ pub fn limit_of(biped: &Biped, support: Support, j: usize) -> JointLimit {
     }
 }
 
+/// The limits of every θ index in the current support model.
+#[must_use]
+pub fn limits_of(biped: &Biped, support: Support) -> [JointLimit; DOF] {
+    let st = biped.limits.leg(support.side).to_array();
+    let sw = biped.limits.leg(support.side.other()).to_array();
+    let mut out = [biped.limits.support[0]; DOF];
+    out[1] = biped.limits.support[1];
+    out[2] = biped.limits.support[2];
+    for k in 0..6 {
+        out[crate::floating::stance_index(k)] = st[k];
+        out[crate::floating::swing_index(k)] = sw[k];
+    }
+    out
+}
+
 /// The weighted IK with PI correction; holds the integral of the error and the work
 /// matrices (no allocation, ~3 KB).
 #[derive(Clone, Debug)]
@@ -191,7 +209,7 @@ impl IkSolver {
     ) -> (NormalEquations, TaskVector, bool, bool) {
         let k = state.kinematics(biped);
         let (x, gimbal) = task_vector(state, &k);
-        jacobian_into(&k, &x, &mut self.jac);
+        jacobian_into(&k, &mut self.jac);
         let e = task_error(&reference.x, &x);
         let s = &self.settings;
         let mut v = reference.xdot;
@@ -200,24 +218,47 @@ impl IkSolver {
             self.integral[r] = (self.integral[r] + e[r] * dt).clamp(-lim, lim);
             v[r] += s.gain_p[r] * e[r] + s.gain_i[r] * self.integral[r];
         }
-        // H = Jᵀ W J + λ² I and g = Jᵀ W v, using the symmetry of H.
-        let mut wj = self.jac;
+        // H = Jᵀ W J + λ² I and g = Jᵀ W v as a sum of weighted row outer products over each
+        // row's non-zero columns (J's block structure, see `row_support`), lower triangle
+        // only, then mirrored: ~4× fewer flops than the dense product.
+        let mut hl = [[0.0f64; DOF]; DOF];
+        let mut gl = [0.0f64; DOF];
         for r in 0..TASKS {
             let w = s.weights[r];
-            for c in 0..DOF {
-                wj[(r, c)] *= w;
+            let n = row_support(r);
+            if w == 0.0 || n == 0 {
+                continue;
+            }
+            let mut row = [0.0f64; DOF];
+            for (c, v) in row.iter_mut().enumerate().take(n) {
+                *v = self.jac[(r, c)];
+            }
+            for i in 0..n {
+                let wi = w * row[i];
+                gl[i] += wi * v[r];
+                // Plain slices of equal length: no bounds checks, vectorisable.
+                for (hij, rj) in hl[i][..=i].iter_mut().zip(&row[..=i]) {
+                    *hij += wi * rj;
+                }
             }
         }
-        let mut h: SMatrix<f64, DOF, DOF> = self.jac.tr_mul(&wj);
-        for d in 0..DOF {
-            h[(d, d)] += s.damping;
+        for (r, c) in [
+            (task::KNEE1, joint::STANCE_KNEE),
+            (task::KNEE2, joint::SWING_KNEE),
+        ] {
+            hl[c][c] += s.weights[r];
+            gl[c] += s.weights[r] * v[r];
         }
-        let g = wj.tr_mul(&v);
+        for (i, row) in hl.iter_mut().enumerate() {
+            row[i] += s.damping;
+        }
+        let h = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| if j <= i { hl[i][j] } else { hl[j][i] });
+        let g = SVector::<f64, DOF>::from(gl);
         let mut lo = SVector::<f64, DOF>::zeros();
         let mut hi = SVector::<f64, DOF>::zeros();
         let mut outside = false;
-        for j in 0..DOF {
-            let l = limit_of(biped, state.support, j);
+        let limits = limits_of(biped, state.support);
+        for (j, l) in limits.iter().enumerate() {
             let q = state.theta[j];
             outside |= q < l.lower || q > l.upper;
             let (a, b) = l.velocity_box(q, dt);
@@ -291,8 +332,8 @@ impl IkSolver {
             theta_dot = JointVector::zeros();
             flags.iteration_limit = true;
         }
-        for j in 0..DOF {
-            let l = limit_of(biped, state.support, j);
+        let limits = limits_of(biped, state.support);
+        for (j, l) in limits.iter().enumerate() {
             let q = state.theta[j];
             let v = theta_dot[j].clamp(n.lo[j], n.hi[j]);
             theta_dot[j] = v;

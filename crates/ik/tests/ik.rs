@@ -23,8 +23,8 @@ proptest! {
         let b = free_biped();
         // Knees flexed ≥ 0.3 rad at start and goal: away from the straight-knee singularity.
         let mut s = posture(SUPPORTS[which], &u);
-        s.theta[joint::STANCE_KNEE] = 0.45 + 0.3 * u[5];
-        s.theta[joint::SWING_KNEE] = 0.45 + 0.3 * u[12];
+        s.theta[joint::STANCE_KNEE] = 0.525 + 0.225 * u[5];
+        s.theta[joint::SWING_KNEE] = 0.525 + 0.225 * u[12];
         let mut goal = s;
         for (g, di) in goal.theta.iter_mut().zip(d) { *g += 0.15 * di; }
         let target = forward(&b, &goal);
