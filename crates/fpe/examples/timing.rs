@@ -68,5 +68,39 @@ fn main() -> Result<(), FpeError> {
         settings.lm.max_iterations
     );
     println!("  statuses: {statuses:?}");
+    // Capture point and regions: best of 50 batches of 10 000 calls (the minimum filters
+    // out time slices lost to other processes on a shared machine).
+    let cs = CaptureSettings::default();
+    let com = nalgebra::Vector3::new(0.07, 0.03, 0.97);
+    let vel = nalgebra::Vector3::new(0.5, 0.2, -0.04);
+    let ankle = nalgebra::Vector2::zeros();
+    let mut best = f64::INFINITY;
+    let mut best_cp = f64::INFINITY;
+    for _ in 0..50 {
+        let t0 = Instant::now();
+        for _ in 0..10_000 {
+            let (xi, w0) = capture_point(core::hint::black_box(&com), &vel, 0.0, STANDARD_GRAVITY)?;
+            core::hint::black_box(capture_regions(
+                &xi,
+                core::hint::black_box(&ankle),
+                w0,
+                &cs,
+            )?);
+        }
+        best = best.min(t0.elapsed().as_secs_f64() * 1e9 / 1e4);
+        let t0 = Instant::now();
+        for _ in 0..10_000 {
+            core::hint::black_box(capture_point(
+                core::hint::black_box(&com),
+                &vel,
+                0.0,
+                STANDARD_GRAVITY,
+            )?);
+        }
+        best_cp = best_cp.min(t0.elapsed().as_secs_f64() * 1e9 / 1e4);
+    }
+    println!(
+        "capture point: {best_cp:.1} ns; capture point + 0/1/2-step regions: {best:.1} ns (best of 50 x 10k)"
+    );
     Ok(())
 }

@@ -81,3 +81,35 @@ fn turning_walk_follows_the_heading() {
     );
     assert!(last.pivot.y > 0.3, "turned left: {:?}", last.pivot);
 }
+
+#[test]
+fn swaying_walk_alternates_the_feet_and_halts() {
+    // α_z0 = 0.1 rad, sign alternating with the support side (eq. 30's u = ±1).
+    let plan = GaitPlan {
+        steps: 8,
+        sway: 0.1,
+        ..GaitPlan::default()
+    };
+    let mut rec = [StepRecord::default(); 10];
+    let s = walk(&Body::default(), &start(), &plan, &mut rec).unwrap();
+    assert!(!s.collapsed && s.at_rest, "{s:?}");
+    for w in rec[..8].windows(2) {
+        // Consecutive landing points alternate sides of the line through their midpoint.
+        let (a, b) = (w[0].pivot.y, w[1].pivot.y);
+        assert!((a - b).abs() > 0.02, "{a} {b}");
+        assert!(w[1].energy_added > 0.0);
+    }
+    // More energy per step than the planar walk: the lateral impact loses more.
+    let mut flat = [StepRecord::default(); 10];
+    walk(
+        &Body::default(),
+        &start(),
+        &GaitPlan {
+            steps: 8,
+            ..GaitPlan::default()
+        },
+        &mut flat,
+    )
+    .unwrap();
+    assert!(rec[5].energy_added > flat[5].energy_added);
+}
