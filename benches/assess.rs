@@ -36,12 +36,44 @@ fn bench(c: &mut Criterion) {
     while let Some(s) = front.finish() {
         samples.push(s);
     }
+    report_cpu_time(&samples, a, &t);
     let mut g = c.benchmark_group("facade");
     g.warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
     g.bench_function("assess_per_sample", |b| {
         let mut i = 0usize;
         let mut a = a;
+        b.iter(|| {
+            i = (i + 1) % samples.len();
+            if i == 0 {
+                a.reset();
+            }
+            black_box(a.assess(black_box(&samples[i])))
+        })
+    });
+    g.bench_function("saddle_evaluate_only", |b| {
+        let space =
+            poise::saddle::SaddleSpace::new(poise::saddle::SaddleSettings::default()).unwrap();
+        let s = samples[samples.len() / 2];
+        let input = poise::saddle::SaddleInput {
+            left: s.feet[0].cop.xy(),
+            right: s.feet[1].cop.xy(),
+            h_left: 0.98,
+            h_right: 0.98,
+            com: s.com,
+            com_velocity: s.com_velocity.unwrap_or_default(),
+            mass: 55.0,
+        };
+        b.iter(|| black_box(space.evaluate(black_box(&input))))
+    });
+    g.bench_function("assess_per_sample_capture_point_only", |b| {
+        let mut i = 0usize;
+        let subject = *a.subject();
+        let settings = AssessorSettings {
+            use_fpe: false,
+            ..AssessorSettings::default()
+        };
+        let mut a = Assessor::new(settings, subject).unwrap();
         b.iter(|| {
             i = (i + 1) % samples.len();
             if i == 0 {
@@ -84,6 +116,86 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// On-CPU time of this thread (ns), from /proc/thread-self/schedstat: unlike wall time
+/// it does not grow when other processes share the cores.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Prints the on-CPU time per sample of `assess` and per frame of front end + assess
+/// over many passes of the trial (the machine is shared; wall-clock medians above
+/// include waiting for a core).
+fn report_cpu_time(samples: &[Sample], a: Assessor, t: &common::Trial) {
+    let passes = 200u64;
+    let (Some(c0), mut a) = (thread_cpu_ns(), a) else {
+        return;
+    };
+    let mut n = 0u64;
+    for _ in 0..passes {
+        a.reset();
+        for s in samples {
+            black_box(a.assess(black_box(s)));
+            n += 1;
+        }
+    }
+    let Some(c1) = thread_cpu_ns() else { return };
+    let mut frames = 0u64;
+    for _ in 0..passes / 4 {
+        let (mut front, mut a) = setup(t);
+        for (k, f) in t.frames.iter().enumerate() {
+            if let Some(s) = front.push(t.times[k], f, &t.plates[k]).sample {
+                black_box(a.assess(&s));
+            }
+            frames += 1;
+        }
+    }
+    let Some(c2) = thread_cpu_ns() else { return };
+    let settings = AssessorSettings {
+        use_fpe: false,
+        ..AssessorSettings::default()
+    };
+    let mut b = Assessor::new(settings, *a.subject()).unwrap();
+    for _ in 0..passes {
+        b.reset();
+        for s in samples {
+            black_box(b.assess(black_box(s)));
+        }
+    }
+    let Some(c3) = thread_cpu_ns() else { return };
+    let space = poise::saddle::SaddleSpace::new(poise::saddle::SaddleSettings::default()).unwrap();
+    for _ in 0..passes {
+        for s in samples {
+            let input = poise::saddle::SaddleInput {
+                left: s.feet[0].cop.xy(),
+                right: s.feet[1].cop.xy(),
+                h_left: 0.98,
+                h_right: 0.98,
+                com: s.com,
+                com_velocity: s.com_velocity.unwrap_or_default(),
+                mass: 55.0,
+            };
+            let _ = black_box(space.evaluate(black_box(&input)));
+        }
+    }
+    let Some(c4) = thread_cpu_ns() else { return };
+    println!(
+        "on-CPU time: assess without FPE {:.0} ns/sample; poise-saddle SaddleSpace::evaluate alone {:.0} ns/sample",
+        (c3 - c2) as f64 / n as f64,
+        (c4 - c3) as f64 / n as f64
+    );
+    println!(
+        "on-CPU time: assess {:.0} ns/sample ({n} samples); front end + assess {:.0} ns/frame; whole treadmill trial {:.2} ms",
+        (c1 - c0) as f64 / n as f64,
+        (c2 - c1) as f64 / frames as f64,
+        (c2 - c1) as f64 / frames as f64 * t.frames.len() as f64 / 1e6
+    );
 }
 
 criterion_group!(benches, bench);

@@ -140,7 +140,8 @@ pub struct Verdict {
     /// Whether eq. 7 was clamped (|Δy| → 0).
     pub swing_clamped: bool,
     /// XCoM margin to the BoS the swing foot's planned landing would make (m, + inside);
-    /// ≥ 0 means the step under way covers the XCoM. NaN outside single support.
+    /// ≥ 0 means the step under way covers the XCoM. NaN outside single support and
+    /// while the XCoM is inside the current BoS (not needed then).
     pub landing_margin: f64,
     /// Marker substitutions behind this sample.
     pub substitutions: Substitutions,

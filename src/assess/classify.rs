@@ -2,7 +2,7 @@
 //! the step under way (eq. 7).
 
 use nalgebra::{Vector2, Vector3};
-use poise_saddle::{SaddleInput, SaddleState};
+use poise_saddle::{BaseOfSupport, SaddleState};
 
 use super::Assessor;
 use crate::Side;
@@ -50,7 +50,7 @@ pub(super) fn finish(
     }
     let stance = v.phase.stance();
     if let Some(side) = stance {
-        swing_landing(a, s, st, vel, side, v);
+        swing_landing(a, s, st, side, v);
     }
 
     let thr = a.settings.marginal_threshold;
@@ -69,7 +69,13 @@ pub(super) fn finish(
     // XCoM outside the BoS: one step must put a foot under it.
     let stance_side = stance.unwrap_or_else(|| nearest_foot(s, st.xcom));
     let p = s.feet[side_index(stance_side)].cop.xy();
-    let req = super::step::requirement(a, s, vel, p, st);
+    // The step under way already covers it (normal single support): the capture point
+    // says where; the foot placement estimator is only asked when it does not.
+    let req = if v.landing_margin >= 0.0 {
+        super::step::capture(p, st)
+    } else {
+        super::step::requirement(a, s, vel, p, st)
+    };
     v.step_target = arr(req.target);
     v.step_length_required = req.length;
     (v.class, v.reason) = if !req.feasible {
@@ -91,14 +97,7 @@ fn nearest_foot(s: &Sample, p: Vector2<f64>) -> Side {
 
 /// The swing foot's planned landing (Tiseo 2018 eq. 7) and the XCoM margin to the BoS
 /// it would make with the stance foot.
-fn swing_landing(
-    a: &Assessor,
-    s: &Sample,
-    st: &SaddleState,
-    vel: Vector3<f64>,
-    stance: Side,
-    v: &mut Verdict,
-) {
+fn swing_landing(a: &Assessor, s: &Sample, st: &SaddleState, stance: Side, v: &mut Verdict) {
     let p = s.feet[side_index(stance)].cop.xy();
     let width = a.step_width();
     let Ok(sw) = poise_saddle::swing_foot_x(p, s.com.xy(), width, a.max_step_length()) else {
@@ -116,17 +115,14 @@ fn swing_landing(
         Side::Left => (p, landing),
         Side::Right => (landing, p),
     };
-    let input = SaddleInput {
-        left,
-        right,
-        h_left: a.subject.leg_length_left,
-        h_right: a.subject.leg_length_right,
-        com: s.com,
-        com_velocity: vel,
-        mass: a.subject.mass,
-    };
-    if let Ok(next) = a.space().evaluate(&input) {
-        v.landing_margin = next.xcom_margin.distance;
+    // Only asked when the XCoM is outside the current BoS (the class needs it then).
+    if st.xcom_margin.distance >= 0.0 {
+        return;
     }
-    let _ = st;
+    // Same CoM, same XCoM: only the frame and its BoS change (eq. 1, A.5, 9).
+    let (hl, hr) = (a.subject.leg_length_left, a.subject.leg_length_right);
+    if let Ok(frame) = a.space().frame(left, right, hl, hr) {
+        let bos = BaseOfSupport::new(&frame, a.subject.heel_to_cop);
+        v.landing_margin = bos.margin(&frame, frame.to_saddle(st.xcom)).distance;
+    }
 }

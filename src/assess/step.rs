@@ -20,6 +20,15 @@ pub(super) struct Requirement {
     pub(super) feasible: bool,
 }
 
+/// The capture-point step: land on ξ (the XCoM).
+pub(super) fn capture(stance: Vector2<f64>, st: &SaddleState) -> Requirement {
+    Requirement {
+        target: st.xcom,
+        length: (st.xcom - stance).norm(),
+        feasible: true,
+    }
+}
+
 /// The step the FPE (else the capture point) asks for, from the stance CoP `stance`.
 pub(super) fn requirement(
     a: &Assessor,
@@ -28,11 +37,7 @@ pub(super) fn requirement(
     stance: Vector2<f64>,
     st: &SaddleState,
 ) -> Requirement {
-    let capture = Requirement {
-        target: st.xcom,
-        length: (st.xcom - stance).norm(),
-        feasible: true,
-    };
+    let capture = capture(stance, st);
     let Some(advisor) = a.fpe.as_ref() else {
         return capture;
     };

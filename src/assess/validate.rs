@@ -10,8 +10,47 @@ fn finite3(v: &Vector3<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// Sum of every number the assessment reads: finite exactly when all of them are,
+/// except for overflow of huge finite values, which the slow path then sorts out.
+fn checksum(s: &Sample) -> f64 {
+    let mut sum = s.com.sum() + s.feet[0].cop.sum() + s.feet[1].cop.sum();
+    if let Some(v) = s.com_velocity {
+        sum += v.sum();
+    }
+    if let Some(a) = s.com_acceleration {
+        sum += a.sum();
+    }
+    for f in &s.feet {
+        for p in [f.heel, f.mt1, f.mt5, f.toe].into_iter().flatten() {
+            sum += p.sum();
+        }
+    }
+    if let Some(c) = s.cop {
+        sum += c.sum();
+    }
+    for p in s.plates.iter().flatten() {
+        sum += p.force.sum();
+    }
+    sum
+}
+
 /// Checks the parts of `s` every assessment needs.
 pub(super) fn sample(s: &Sample, max_speed: f64) -> Result<(), Reason> {
+    if checksum(s).is_finite() {
+        let too_fast = s
+            .com_velocity
+            .is_some_and(|v| v.norm_squared() > max_speed * max_speed);
+        return match (s.com.z <= 0.0, too_fast) {
+            (true, _) => Err(Reason::OutOfRange(Input::ComPosition)),
+            (_, true) => Err(Reason::OutOfRange(Input::ComVelocity)),
+            _ => Ok(()),
+        };
+    }
+    slow(s, max_speed)
+}
+
+/// The input-by-input check, naming the first bad one.
+fn slow(s: &Sample, max_speed: f64) -> Result<(), Reason> {
     if !finite3(&s.com) {
         return Err(Reason::NotFinite(Input::ComPosition));
     }
