@@ -68,6 +68,37 @@ fn main() -> Result<(), FpeError> {
         settings.lm.max_iterations
     );
     println!("  statuses: {statuses:?}");
+    // The per-sample advisor on random CoM states (any direction, towards or away from
+    // the pivot, so the fly-on path is included).
+    let adv = StepAdvisor::new(Body::default(), StepSettings::default())?;
+    let mut ta = Vec::with_capacity(n);
+    for _ in 0..n {
+        let a = next() * core::f64::consts::TAU;
+        let b = next() * core::f64::consts::TAU;
+        let (off, v) = (0.15 * next(), 1.5 * next());
+        let input = StepInput {
+            pivot: nalgebra::Vector3::zeros(),
+            com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), 0.96),
+            com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), 0.0),
+            heading: 0.0,
+        };
+        let mut rep = [0.0; 5];
+        for t in &mut rep {
+            let t0 = Instant::now();
+            let _ = core::hint::black_box(adv.assess(core::hint::black_box(&input)));
+            *t = t0.elapsed().as_secs_f64() * 1e6;
+        }
+        rep.sort_by(f64::total_cmp);
+        ta.push(rep[2]);
+    }
+    ta.sort_by(f64::total_cmp);
+    let q = |x: f64| ta[((ta.len() - 1) as f64 * x) as usize];
+    println!(
+        "StepAdvisor::assess over {n} random CoM states: p50 {:.2} us  p99 {:.2} us  max {:.2} us",
+        q(0.5),
+        q(0.99),
+        q(1.0)
+    );
     // Capture point and regions: best of 50 batches of 10 000 calls (the minimum filters
     // out time slices lost to other processes on a shared machine).
     let cs = CaptureSettings::default();

@@ -101,12 +101,21 @@ where
     let mut cost = r.norm_squared();
     let mut lambda = -1.0;
     let mut nu = 2.0;
+    // Cost 8 iterations ago: LM near a root gains orders of magnitude per iteration,
+    // so less than a halving over 8 iterations is a stall (a minimum with r ≠ 0).
+    let mut history = [f64::INFINITY; 8];
     for it in 0..s.max_iterations {
         out.iterations = it;
         if r.amax() <= s.tolerance {
             out.status = LmStatus::Converged;
             break;
         }
+        let slot = it as usize % history.len();
+        if cost > 0.5 * history[slot] {
+            out.status = LmStatus::Stalled;
+            return LmOutcome { x, r, ..out };
+        }
+        history[slot] = cost;
         // Forward-difference Jacobian, stepping inwards at an upper bound.
         let mut j = SMatrix::<f64, N, N>::zeros();
         for k in 0..N {
@@ -157,9 +166,10 @@ where
             let rn = residual(&xn);
             let cn = rn.norm_squared();
             if finite(&rn) && cn < cost {
-                // Progress below round-off in x or in the cost: a stationary point.
+                // Progress below round-off in x, or a relative gain in the cost below 1e-8:
+                // a stationary point (near a root LM gains orders of magnitude per step).
                 let tiny_step = (xn - x).amax() <= 1e-14 * (1.0 + x.amax());
-                let tiny_gain = cost - cn <= 1e-15 * cost;
+                let tiny_gain = cost - cn <= 1e-8 * cost;
                 let predicted = cost - (r + j * (xn - x)).norm_squared();
                 let rho = if predicted > 0.0 {
                     (cost - cn) / predicted

@@ -235,6 +235,21 @@ proptest! {
     }
 
     #[test]
+    fn random_cog_states_agree_with_the_simulator(a in 0.0_f64..6.283, b in 0.0_f64..6.283, off in 0.0_f64..0.15, v in 0.0_f64..1.5) {
+        // Any COG state falling away from its pivot, tangential components included:
+        // "one step" ⇔ the simulator comes to rest on it; otherwise its best step fails.
+        let body = Body::default();
+        let cog = Vector3::new(off * a.cos(), off * a.sin(), 0.96);
+        let vel = Vector3::new(v * b.cos(), v * b.sin(), 0.0);
+        let f = sip_from_cog(&body, &cog, &vel, 0.0, STANDARD_GRAVITY, true).unwrap();
+        prop_assume!(f.state.omega >= 0.0 && f.state.theta > 0.0);
+        let r = sfpe(&f.sip, &f.state, &SfpeSettings::default()).unwrap();
+        let o = simulate_step(&f.sip, &f.state, r.step.alpha, r.step.alpha_z, &SimSettings::default()).unwrap();
+        let excess = ((r.step.energy_after - f.sip.upright_energy()) / f.sip.upright_energy()).abs();
+        prop_assert!(o.came_to_rest == (r.status == SfpeStatus::OneStep) || excess < 1e-4, "{:?} vs {o:?}", r.status);
+    }
+
+    #[test]
     fn the_advisor_never_panics(x in prop::num::f64::ANY, y in -1.0_f64..1.0, z in prop::num::f64::ANY, vx in prop::num::f64::ANY, vy in -3.0_f64..3.0) {
         let adv = StepAdvisor::new(Body::default(), StepSettings::default()).unwrap();
         let _ = adv.assess(&StepInput { pivot: Vector3::zeros(), com: Vector3::new(x, y, z), com_velocity: Vector3::new(vx, vy, 0.0), heading: 0.0 });

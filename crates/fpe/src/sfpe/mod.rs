@@ -28,7 +28,7 @@ pub use types::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
 /// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
-/// the top or back; RK4, 10 ms steps, at most 1.5 s); that wait is included in
+/// the top or back; RK4, 20 ms steps, at most 1.5 s); that wait is included in
 /// `time_to_impact`. Errors only for unusable input; everything else is a status.
 pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeResult, FpeError> {
     sip.validate()?;
@@ -55,7 +55,7 @@ pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeR
         return Ok(result);
     }
     if now.omega < 0.0 {
-        // Moving towards the pivot: fly on (RK4, 10 ms, ≤ 1.5 s) until it falls away,
+        // Moving towards the pivot: fly on (RK4, 20 ms, ≤ 1.5 s) until it falls away,
         // over the top or back, then solve from there; the wait joins time_to_impact.
         let Some((sip2, st, wait)) = advance_to_fall(sip, now) else {
             return Ok(result);
@@ -70,9 +70,9 @@ pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeR
 /// Flies the SIP until it falls away from upright (θ ω > 0); a state with θ < 0 is
 /// re-expressed with θ ≥ 0 (θ_z + π, the body inertia yawed by π with it).
 fn advance_to_fall(sip: &Sip, now: &SipState) -> Option<(Sip, SipState, f64)> {
-    let dt = 0.01;
+    let dt = 0.02;
     let mut st = *now;
-    for n in 1..=150 {
+    for n in 1..=75 {
         st = crate::simulate::rk4(sip, &st, dt);
         if !st.is_finite() || st.theta.abs() >= 1.2 {
             return None;
@@ -134,12 +134,12 @@ fn solve_falling(
     } else {
         crate::fpe2d::illinois(r1, a_lo, a_hi, r_lo, r_hi, 6)
     };
-    let x0 = Vector2::new(a0, 0.0);
+    let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
     let out = lm::solve(
         |x| p.residual(x),
-        x0,
-        Vector2::new(a_lo, -az),
-        Vector2::new(a_hi, az),
+        Vector2::new(a0, 0.0),
+        lo,
+        hi,
         &settings.lm,
     );
     result.iterations = out.iterations;

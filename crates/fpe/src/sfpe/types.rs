@@ -71,7 +71,11 @@ pub enum SfpeStatus {
     BeyondStepBound,
     /// Eq. 28 unsatisfiable within |α_z| ≤ α_z,max (too much spin about the vertical).
     MomentumUnbalanced,
-    /// The solver stopped without meeting the tolerance for another reason.
+    /// The solver stopped without meeting the tolerance inside the bounds: in practice a
+    /// least-squares minimum of eq. 27–28 with r ≠ 0, i.e. no single step found. Seen
+    /// for COG states moving tangentially around the pivot (orbiting, large k^γ); a
+    /// second and third start (α_z = ±α_z,max/2) found nothing more in 2000 random
+    /// states, and the simulator confirms the best step fails in each.
     NoConvergence,
     /// The COG still moves towards the pivot (ω < 0) after 1.5 s of flight, or the
     /// pendulum spins upright without tilting: evaluate later.
