@@ -235,7 +235,7 @@ proptest! {
     }
 
     #[test]
-    fn random_cog_states_agree_with_the_simulator(a in 0.0_f64..6.283, b in 0.0_f64..6.283, off in 0.0_f64..0.15, v in 0.0_f64..1.5) {
+    fn random_cog_states_agree_with_the_simulator(a in 0.0_f64..core::f64::consts::TAU, b in 0.0_f64..core::f64::consts::TAU, off in 0.0_f64..0.15, v in 0.0_f64..1.5) {
         // Any COG state falling away from its pivot, tangential components included:
         // "one step" ⇔ the simulator comes to rest on it; otherwise its best step fails.
         let body = Body::default();
