@@ -10,10 +10,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3};
-use poise_saddle::{
-    BaseOfSupport, DEFAULT_HEEL_TO_COP, Margin, STANDARD_GRAVITY, SaddleError, SaddleFrame,
-    SaddleInput, SaddleSpace, Side, natural_frequency, xcom,
-};
+use poise_saddle::{SaddleFrame, SaddleInput, SaddleSpace};
 
 /// Tiseo et al. 2018 §4.3: 0.82 ms per MoS (MATLAB, i7-4710HQ).
 const TISEO_MOS_S: f64 = 0.82e-3;
@@ -60,26 +57,6 @@ fn postures() -> Vec<SaddleInput> {
         .collect()
 }
 
-/// Exactly the quantity: the saddle frame (eq. 1, A.2–A.5) and the signed
-/// margins of the CoM and of the XCoM to the BoS border (eq. 9), from the public
-/// building blocks, with ω0 from the supporting leg as in `SaddleSpace::default()`.
-fn frame_and_margins(p: &SaddleInput) -> Result<[Margin; 2], SaddleError> {
-    let frame = SaddleFrame::new(p.left, p.right, p.h_left, p.h_right, 1e-3)?;
-    let c = p.com.xy();
-    let c_ss = frame.to_saddle(c);
-    let l = if Side::of_y_ss(c_ss.y) == Side::Left {
-        p.h_left
-    } else {
-        p.h_right
-    };
-    let x_ss = frame.to_saddle(xcom(
-        c,
-        p.com_velocity.xy(),
-        natural_frequency(STANDARD_GRAVITY, l),
-    ));
-    Ok(BaseOfSupport::new(&frame, DEFAULT_HEEL_TO_COP).margins(&frame, c_ss, x_ss))
-}
-
 /// Fastest and median batch time per sample (s) of `f` over all postures.
 fn batches(inputs: &[SaddleInput], mut f: impl FnMut(&SaddleInput)) -> (f64, f64) {
     let mut per_sample = Vec::with_capacity(2000);
@@ -103,10 +80,10 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3));
 
     let mut k = 0usize;
-    group.bench_function("frame + CoM/XCoM margins", |b| {
+    group.bench_function("margins (frame + CoM/XCoM margins)", |b| {
         b.iter(|| {
             k = (k + 1) % POSTURES;
-            black_box(frame_and_margins(black_box(&inputs[k])))
+            black_box(space.margins(black_box(&inputs[k])))
         })
     });
     let mut i = 0usize;
@@ -140,9 +117,9 @@ fn bench(c: &mut Criterion) {
         );
     };
     report(
-        "frame + CoM/XCoM margins",
+        "margins (frame + CoM/XCoM margins)",
         batches(&inputs, |p| {
-            let _ = black_box(frame_and_margins(p));
+            let _ = black_box(space.margins(p));
         }),
     );
     report(

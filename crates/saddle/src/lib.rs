@@ -35,6 +35,10 @@
 //! # Ok::<(), poise_saddle::SaddleError>(())
 //! ```
 //!
+//! Entry points: [`SaddleSpace::evaluate`] (everything above, per sample) and
+//! [`SaddleSpace::margins`] (frame and both margins only, for tight loops); the pieces
+//! ([`SaddleFrame`], [`potential`], [`BaseOfSupport`], [`gait`]) are public too.
+//!
 //! `no_std`, no allocation, no panics on bad numbers: inputs that cannot be evaluated
 //! return [`SaddleError`]; conditions of normal operation are status values.
 #![no_std]
@@ -58,5 +62,5 @@ pub use gait::{
 };
 pub use potential::{LegHeight, Legs, Potential, PotentialStatus, Side, leg_height, potential};
 pub use settings::{DEFAULT_HEEL_TO_COP, STANDARD_GRAVITY, SaddleSettings, XcomLength};
-pub use space::{SaddleInput, SaddleSpace, SaddleState};
+pub use space::{Margins, SaddleInput, SaddleSpace, SaddleState};
 pub use support::{BaseOfSupport, Margin, natural_frequency, xcom};

@@ -5,9 +5,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Quantity, SaddleError, SettingsError, finite3, positive};
 use crate::frame::SaddleFrame;
+use crate::math;
 use crate::potential::{Legs, PotentialStatus, Side, potential};
 use crate::settings::{SaddleSettings, XcomLength};
-use crate::support::{BaseOfSupport, Margin, natural_frequency, xcom};
+use crate::support::{BaseOfSupport, Margin};
 
 /// One posture: what [`SaddleSpace::evaluate`] needs per sample (SI, TS frame: x
 /// forward, y left, z up, origin on the ground).
@@ -84,6 +85,7 @@ impl SaddleSpace {
     ///
     /// # Errors
     /// As [`SaddleFrame::new`].
+    #[inline(always)]
     pub fn frame(
         &self,
         left: Vector2<f64>,
@@ -100,6 +102,21 @@ impl SaddleSpace {
         )
     }
 
+    /// The stability part of [`SaddleSpace::evaluate`] only — the saddle frame and the
+    /// margins of the CoM and XCoM to the BoS border (eq. 1, A.2–A.5, 9) — for loops
+    /// that need nothing else (a 1 kHz controller). `mass` is not used or checked.
+    ///
+    /// # Errors
+    /// As [`SaddleSpace::evaluate`], minus the mass.
+    #[inline]
+    pub fn margins(&self, input: &SaddleInput) -> Result<Margins, SaddleError> {
+        self.stability(input).map(|s| Margins {
+            frame: s.frame,
+            com: s.com_margin,
+            xcom: s.xcom_margin,
+        })
+    }
+
     /// Evaluates one posture: frame (eq. 1, A.2–A.5), CoM and XCoM in SS, potential and
     /// force (eq. 2–4), and both margins to the BoS border (eq. 9).
     ///
@@ -110,75 +127,116 @@ impl SaddleSpace {
     /// A non-finite input, a non-positive mass or leg length, feet together, or an XCoM
     /// pendulum length that is not positive (e.g. [`XcomLength::ComHeight`] with the CoM
     /// at or below the ground).
+    #[inline]
     pub fn evaluate(&self, input: &SaddleInput) -> Result<SaddleState, SaddleError> {
-        finite3(&input.com, Quantity::ComPosition)?;
-        finite3(&input.com_velocity, Quantity::ComVelocity)?;
         positive(input.mass, Quantity::Mass)?;
-        let frame = self.frame(input.left, input.right, input.h_left, input.h_right)?;
+        let s = self.stability(input)?;
         let legs = Legs {
             left: input.left,
             right: input.right,
             h_left: input.h_left,
             h_right: input.h_right,
         };
+        // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
+        let omega0 = 1.0 / s.inv_omega0;
+        let status = potential(
+            &s.frame,
+            &legs,
+            input.com.xy(),
+            input.mass,
+            self.settings.gravity,
+        );
+        Ok(SaddleState {
+            frame: s.frame,
+            bos: s.bos,
+            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
+            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
+            side: s.side,
+            potential: status,
+            omega0,
+            xcom: s.xcom,
+            xcom_ss: s.x_ss,
+            com_margin: s.com_margin,
+            xcom_margin: s.xcom_margin,
+        })
+    }
+
+    /// Frame, CoM/XCoM in SS and both margins: what `evaluate` and `margins` share.
+    #[inline(always)]
+    fn stability(&self, input: &SaddleInput) -> Result<Stability, SaddleError> {
+        finite3(&input.com, Quantity::ComPosition)?;
+        finite3(&input.com_velocity, Quantity::ComVelocity)?;
+        let g = self.settings.gravity;
+        let (l_left, l_right) = match self.settings.xcom_length {
+            XcomLength::SupportLeg => (input.h_left, input.h_right),
+            XcomLength::ComHeight => (input.com.z, input.com.z),
+            XcomLength::Fixed(l) => (l, l),
+        };
+        let frame = self.frame(input.left, input.right, input.h_left, input.h_right)?;
         let com_xy = input.com.xy();
         let vel_xy = input.com_velocity.xy();
         let c_ss = frame.to_saddle(com_xy);
         let v_ss = frame.to_saddle_vector(vel_xy);
         let side = Side::of_y_ss(c_ss.y);
-        let g = self.settings.gravity;
-        let status = potential(&frame, &legs, com_xy, input.mass, g);
-
-        let l = match self.settings.xcom_length {
-            XcomLength::SupportLeg => legs.of(side).1,
-            XcomLength::ComHeight => input.com.z,
-            XcomLength::Fixed(l) => l,
+        let l = match side {
+            Side::Left => l_left,
+            Side::Right => l_right,
         };
-        let omega0 = positive(
-            natural_frequency(g, positive(l, Quantity::PendulumLength)?),
-            Quantity::PendulumLength,
-        )?;
-        let x = xcom(com_xy, vel_xy, omega0);
-        if !(x.x.is_finite() && x.y.is_finite()) {
-            return Err(SaddleError::OutOfRange(Quantity::ComVelocity));
-        }
-        let x_ss = frame.to_saddle(x);
-
+        positive(l, Quantity::PendulumLength)?;
+        // 1/ω0 = sqrt(l/g): one division and one root, no second division on the way
+        // to the XCoM.
+        let inv_omega0 = math::sqrt(l / g);
+        // XCoM = c + v/ω0 (Hof 2005); in SS directly, since eq. 1 is affine.
+        let x_ss = c_ss + v_ss * inv_omega0;
         let bos = BaseOfSupport::new(&frame, self.settings.heel_to_cop);
         let [com_margin, xcom_margin] = bos.margins(&frame, c_ss, x_ss);
-        // Finite but huge inputs (|x| ~ 1e300) can overflow on the way; say so rather
-        // than hand back ∞ or NaN.
-        // One probe instead of a dozen branches: the sum is finite iff every term is
-        // (barring an overflow of the sum itself, which is out of range anyway).
-        let probe = c_ss.x
-            + c_ss.y
-            + v_ss.x
-            + v_ss.y
-            + x_ss.x
-            + x_ss.y
-            + com_margin.nearest_ts.x
-            + com_margin.nearest_ts.y
-            + xcom_margin.nearest_ts.x
-            + xcom_margin.nearest_ts.y
-            + com_margin.distance
-            + xcom_margin.distance;
+        let xcom = frame.to_task(x_ss);
+        // One probe instead of a dozen branches: a sum is finite iff every term is
+        // (barring an overflow of the sum itself, out of range anyway). c_ss and x_ss
+        // cover every input that reaches the margins (x_ss = c_ss + v_ss/ω0), the frame
+        // is already checked, and the XCoM in TS covers the way back.
+        let probe = (c_ss.x + c_ss.y) + (x_ss.x + x_ss.y) + (xcom.x + xcom.y);
         if !probe.is_finite() {
             return Err(SaddleError::OutOfRange(Quantity::ComPosition));
         }
-        Ok(SaddleState {
+        Ok(Stability {
             frame,
             bos,
-            com_ss: Vector3::new(c_ss.x, c_ss.y, input.com.z),
-            com_velocity_ss: Vector3::new(v_ss.x, v_ss.y, input.com_velocity.z),
+            c_ss,
+            v_ss,
             side,
-            potential: status,
-            omega0,
-            xcom: x,
-            xcom_ss: x_ss,
+            inv_omega0,
+            xcom,
+            x_ss,
             com_margin,
             xcom_margin,
         })
     }
+}
+
+/// What `evaluate` and `margins` share.
+struct Stability {
+    frame: SaddleFrame,
+    bos: BaseOfSupport,
+    c_ss: Vector2<f64>,
+    v_ss: Vector2<f64>,
+    side: Side,
+    inv_omega0: f64,
+    xcom: Vector2<f64>,
+    x_ss: Vector2<f64>,
+    com_margin: Margin,
+    xcom_margin: Margin,
+}
+
+/// The frame and both margins, from [`SaddleSpace::margins`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Margins {
+    /// The saddle frame (eq. 1, A.2–A.5).
+    pub frame: SaddleFrame,
+    /// Margin of the CoM to the BoS border (eq. 9).
+    pub com: Margin,
+    /// Margin of the XCoM to the BoS border (eq. 9).
+    pub xcom: Margin,
 }
 
 impl Default for SaddleSpace {

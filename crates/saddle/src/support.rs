@@ -91,7 +91,7 @@ impl BaseOfSupport {
     /// [`BaseOfSupport::margin`] for two points (e.g. CoM and XCoM), sharing the border
     /// geometry between them.
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn margins(
         &self,
         frame: &SaddleFrame,
@@ -105,7 +105,7 @@ impl BaseOfSupport {
         ]
     }
 
-    #[inline]
+    #[inline(always)]
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         let (nearest_ss, dist) = border.nearest(p_ss);
         let inside = self.contains(p_ss);
@@ -130,7 +130,7 @@ struct Border {
 }
 
 impl Border {
-    #[inline]
+    #[inline(always)]
     fn of(b: &BaseOfSupport) -> Self {
         let dh = b.heel_to_cop;
         let half = |r: f64, sign: f64| {
@@ -157,7 +157,7 @@ impl Border {
     /// pieces is at least as far as their top end (w_R, 0) (the lower arc's nearest point
     /// to an upper q is an end of it, and a side segment's is its top), and (w_R, 0) lies
     /// on the stretch or on the upper half's end. The brute-force property test checks it.
-    #[inline]
+    #[inline(always)]
     fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
         let q = Vector2::new(p.x.abs(), p.y);
         let (r, sign, half_width, rim) = self.halves[usize::from(q.y < 0.0)];

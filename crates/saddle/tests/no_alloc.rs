@@ -82,6 +82,18 @@ fn evaluate_and_generate_do_not_allocate() {
             })
             .expect("evaluate");
         acc += state.com_margin.distance + state.xcom_margin.distance;
+        let m = space
+            .margins(&SaddleInput {
+                left: s.left,
+                right: s.right,
+                h_left: 1.0,
+                h_right: 1.0,
+                com: s.com,
+                com_velocity: s.com_velocity,
+                mass: 70.0,
+            })
+            .expect("margins");
+        acc += m.xcom.distance;
         // Errors do not allocate either.
         acc += f64::from(u8::from(space.evaluate(&bad).is_err()));
     }

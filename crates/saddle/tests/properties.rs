@@ -150,7 +150,13 @@ proptest! {
 
     #[test]
     fn membership_agrees_with_margin_sign(i in posture()) {
-        let s = SaddleSpace::default().evaluate(&i).unwrap();
+        let space = SaddleSpace::default();
+        let s = space.evaluate(&i).unwrap();
+        // The lean entry point gives the same frame and margins.
+        let m = space.margins(&i).unwrap();
+        prop_assert_eq!(m.frame, s.frame);
+        prop_assert_eq!(m.com, s.com_margin);
+        prop_assert_eq!(m.xcom, s.xcom_margin);
         for m in [s.com_margin, s.xcom_margin] {
             let agrees = if m.inside { m.distance >= 0.0 } else { m.distance <= 0.0 };
             prop_assert!(agrees, "inside {} distance {}", m.inside, m.distance);
