@@ -17,8 +17,9 @@
 //!
 //! Delay: samples come out `lag` frames late (default: centred window, 0.04 s at
 //! 100 Hz). Contact flags of a sample are exact when the contact detector's delay is at
-//! most that (heel/toe machine: `confirm_time`, default 0.03 s), otherwise the event
-//! reaches the samples still in the delay line only.
+//! most that (median 30 ms for the heel/toe machine on the recordings, at most its
+//! `confirm_time`, 0.10 s), otherwise the event reaches the samples still in the delay
+//! line only.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

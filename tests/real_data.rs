@@ -42,6 +42,11 @@ fn run(t: &common::Trial) -> Run {
     out
 }
 
+thread_local! {
+    static DELAYS: core::cell::RefCell<Vec<(Detector, f64)>> = const { core::cell::RefCell::new(Vec::new()) };
+    static SIGNED: core::cell::RefCell<Vec<(Detector, EventKind, f64)>> = const { core::cell::RefCell::new(Vec::new()) };
+}
+
 fn median(v: &mut [f64]) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -81,6 +86,7 @@ fn event_error(t: &common::Trial, r: &Run, det: Detector, kind: EventKind) -> (f
             .min_by(|a, b| a.abs().total_cmp(&b.abs()));
         if let Some(e) = best.filter(|e| e.abs() < 0.2) {
             errs.push(e.abs() * 1000.0);
+            SIGNED.with(|v| v.borrow_mut().push((det, kind, e * 1000.0)));
         }
     }
     let hits = errs.len();
@@ -93,6 +99,7 @@ fn every_recording_end_to_end() {
     if files.is_empty() {
         return;
     }
+    SIGNED.with(|v| v.borrow_mut().clear());
     println!(
         "\n{:<38} {:>5} {:>4} {:>5} | FS ms HT/Zeni/Force (hits/n)        | FO ms HT/Zeni/Force (hits/n)        | {:>13} | {:>17} | {:>6} | {:>12}",
         "file",
@@ -119,12 +126,16 @@ fn every_recording_end_to_end() {
                 || (t.frames.len() == 1 && v.reason == Reason::NoVelocity);
             assert!(ok, "{}: invalid for {:?} at t={}", t.name, v.reason, v.t);
         }
+        for e in &r.events {
+            DELAYS.with(|d| d.borrow_mut().push((e.detector, e.detected_at - e.t)));
+        }
         let unrec = r
             .verdicts
             .iter()
             .filter(|v| v.class == VerdictClass::Unrecoverable)
             .count();
         assert_eq!(unrec, 0, "{}: normal walking called unrecoverable", t.name);
+        // CoP in the saddle BoS during stance (whole body on the plates).
         let mut cells = Vec::new();
         for (kind, bound) in [(EventKind::FootStrike, 20.0), (EventKind::FootOff, 30.0)] {
             let mut s = String::new();
@@ -150,6 +161,8 @@ fn every_recording_end_to_end() {
         }
         // ZMP vs plate CoP in single support with the whole body on the plates.
         let weight = t.subject.mass.unwrap_or(70.0) * 9.81;
+        let space =
+            poise::saddle::SaddleSpace::new(poise::saddle::SaddleSettings::default()).unwrap();
         let (mut ex, mut ey, mut inside_poly, mut inside_bos, mut stance) =
             (Vec::new(), Vec::new(), 0, 0, 0);
         for (s, v) in r.samples.iter().zip(&r.verdicts) {
@@ -171,7 +184,15 @@ fn every_recording_end_to_end() {
                 ex.push(v.zmp[0] - v.cop[0]);
                 ey.push(v.zmp[1] - v.cop[1]);
             }
-            let _ = &mut inside_bos;
+            // The saddle BoS (eq. 9) of this posture, evaluated at the plate CoP.
+            let (l, r) = (s.feet[0].cop.xy(), s.feet[1].cop.xy());
+            if let Ok(frame) = space.frame(l, r, 0.9, 0.9) {
+                let bos = poise::saddle::BaseOfSupport::new(&frame, 0.10);
+                let c = nalgebra::Vector2::new(v.cop[0], v.cop[1]);
+                if bos.margin(&frame, frame.to_saddle(c)).distance >= 0.0 {
+                    inside_bos += 1;
+                }
+            }
         }
         // ML MoS at the annotated heel strikes (striking foot).
         let mut mos = Vec::new();
@@ -203,13 +224,46 @@ fn every_recording_end_to_end() {
             rms(&ex),
             rms(&ey),
             inside_poly,
-            "-",
+            inside_bos,
             stance,
             stance,
             mm,
             sd
         );
     }
+    println!("\nsigned event error (detected − annotated), median over all files, ms:");
+    SIGNED.with(|v| {
+        for det in [Detector::HeelToe, Detector::Zeni, Detector::Force] {
+            for kind in [EventKind::FootStrike, EventKind::FootOff] {
+                let mut e: Vec<f64> = v
+                    .borrow()
+                    .iter()
+                    .filter(|x| x.0 == det && x.1 == kind)
+                    .map(|x| x.2)
+                    .collect();
+                let n = e.len();
+                println!("  {det:?} {kind:?}: {:+.0} ms (n = {n})", median(&mut e));
+            }
+        }
+    });
+    println!("detection delay (detected_at − t), median / max over all files, ms:");
+    DELAYS.with(|v| {
+        for det in [Detector::HeelToe, Detector::Zeni, Detector::Force] {
+            let mut d: Vec<f64> = v
+                .borrow()
+                .iter()
+                .filter(|x| x.0 == det)
+                .map(|x| x.1 * 1000.0)
+                .collect();
+            let max = d.iter().copied().fold(0.0, f64::max);
+            println!(
+                "  {det:?}: {:.0} / {:.0} ms (n = {})",
+                median(&mut d),
+                max,
+                d.len()
+            );
+        }
+    });
 }
 
 #[test]

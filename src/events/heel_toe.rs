@@ -7,14 +7,15 @@
 //!   `heel − forefoot ≥ rise_hysteresis` — the physical event the text describes.
 //! - **Change of support leg** at a local minimum of the swinging foot's heel height: its
 //!   heel strike. Causally the minimum is confirmed when the heel has risen `confirm_rise`
-//!   above it or not gone lower for `confirm_time` (default 0.03 s): that is the bounded
-//!   delay. The thesis waits for tip support of the stance foot first; poise also accepts
+//!   above it or not gone lower for `confirm_time` (default 0.10 s): that is the bounded
+//!   delay (a 0.03 s wait fires on the slow terminal-swing descent, ~70 ms early on the
+//!   recordings in `shared/data`). The thesis waits for tip support of the stance foot first; poise also accepts
 //!   heel support when the swinging foot has cleared the ground (its heel rose above
 //!   `swing_clearance`), so that a missed heel rise does not lose a step.
 //! - **Foot off** (an addition: §8.1 gives double support as the heel-support time, which
 //!   misses the trailing foot's toe off): the trailing foot is off when heel and forefoot
 //!   are both above `lift_height`; the event time is the last frame its forefoot was within
-//!   `off_height` of the ground.
+//!   `off_height` of the ground, at most `confirm_time` back.
 //! - **Initial state** from the lowest foot point, as the thesis does.
 //!
 //! Ground levels are the running minima of the heel and forefoot heights over both feet.
@@ -46,7 +47,7 @@ pub struct HeelToeSettings {
     /// Rise above the minimum that confirms it. Default 0.002 m.
     pub confirm_rise: f64,
     /// Time without a lower heel that confirms the minimum (s): the bounded delay.
-    /// Default 0.03 s.
+    /// Default 0.10 s.
     pub confirm_time: f64,
     /// A swinging heel must have risen above this. Default 0.05 m.
     pub swing_clearance: f64,
@@ -62,7 +63,7 @@ impl Default for HeelToeSettings {
             rise_hysteresis: 0.01,
             strike_band: 0.04,
             confirm_rise: 0.002,
-            confirm_time: 0.03,
+            confirm_time: 0.10,
             swing_clearance: 0.05,
             lift_height: 0.02,
             off_height: 0.01,
@@ -208,8 +209,9 @@ impl HeelToeDetector {
                 f.contact = Contact::Off;
                 f.cleared = false;
                 f.min = f64::INFINITY;
+                // Dated at most `confirm_time` back: the delay stays bounded.
                 let te = if f.t_grounded.is_finite() {
-                    f.t_grounded
+                    f.t_grounded.max(t - st.confirm_time)
                 } else {
                     t
                 };
