@@ -11,6 +11,30 @@ use std::time::Instant;
 const TOL: f64 = 1e-6;
 const DT: f64 = 0.01;
 
+#[repr(C)]
+struct Timespec {
+    sec: i64,
+    nsec: i64,
+}
+
+unsafe extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
+
+/// Nanoseconds this thread has spent on a CPU: clock_gettime(CLOCK_THREAD_CPUTIME_ID),
+/// what Python's time.thread_time_ns() reads (Linux x86-64).
+fn cpu_ns() -> u64 {
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: `ts` is a valid, writable timespec; the call has no other effect.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        (ts.sec as u64) * 1_000_000_000 + ts.nsec as u64
+    } else {
+        0
+    }
+}
+
 fn pose_json(p: &Pose) -> Value {
     let r = &p.rotation;
     json!({
@@ -105,19 +129,27 @@ fn main() {
     };
     // Time the bare iterations (without the convergence check) over many repeats.
     let mut per_iter = Vec::new();
+    let mut per_iter_cpu = Vec::new();
     for _ in 0..200 {
-        let mut s = start;
-        let mut ik = IkSolver::new(settings).expect("settings");
-        let reference = TaskReference::hold(target);
         let t0 = Instant::now();
-        for _ in 0..iterations {
-            let r = ik.step(&biped, &mut s, &reference, DT);
-            core::hint::black_box(r);
+        let c0 = cpu_ns();
+        for _ in 0..50 {
+            let mut s = start;
+            let mut ik = IkSolver::new(settings).expect("settings");
+            let reference = TaskReference::hold(target);
+            for _ in 0..iterations {
+                let r = ik.step(&biped, &mut s, &reference, DT);
+                core::hint::black_box(r);
+            }
         }
-        per_iter.push(t0.elapsed().as_secs_f64() * 1e6 / f64::from(iterations.max(1)));
+        let n = 50.0 * f64::from(iterations.max(1));
+        per_iter_cpu.push((cpu_ns() - c0) as f64 / 1e3 / n);
+        per_iter.push(t0.elapsed().as_secs_f64() * 1e6 / n);
     }
     per_iter.sort_by(f64::total_cmp);
+    per_iter_cpu.sort_by(f64::total_cmp);
     let median = per_iter[per_iter.len() / 2];
+    let median_cpu = per_iter_cpu[per_iter_cpu.len() / 2];
     // FK samples of the 14-DOF biped (toes included) for the URDF check.
     let mut samples = Vec::new();
     let mut seed = 0x2545_f491_4f6c_dd1du64;
@@ -153,7 +185,7 @@ fn main() {
             "left_meta": pose_json(&goal_k.f1),
             "right_meta": pose_json(&goal_k.f2),
         },
-        "poise": { "iterations": iterations, "us_per_iteration": median, "final_error": final_error },
+        "poise": { "iterations": iterations, "us_per_iteration": median, "cpu_us_per_iteration": median_cpu, "final_error": final_error },
         "fk_samples": samples,
     });
     println!("{out}");

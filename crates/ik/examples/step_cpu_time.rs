@@ -5,12 +5,28 @@
 
 use poise_ik::*;
 
-/// Nanoseconds this thread has spent on a CPU.
+#[repr(C)]
+struct Timespec {
+    sec: i64,
+    nsec: i64,
+}
+
+unsafe extern "C" {
+    fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+}
+
+/// Nanoseconds this thread has spent on a CPU: clock_gettime(CLOCK_THREAD_CPUTIME_ID),
+/// what Python's time.thread_time_ns() reads (Linux x86-64).
 fn cpu_ns() -> u64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next().and_then(|v| v.parse().ok()))
-        .unwrap_or(0)
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: `ts` is a valid, writable timespec; the call has no other effect.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        (ts.sec as u64) * 1_000_000_000 + ts.nsec as u64
+    } else {
+        0
+    }
 }
 
 fn main() {

@@ -151,29 +151,42 @@ pub fn solve_box_qp<const N: usize>(
             min_pivot: 0.0,
         };
     };
-    // Start from the clamped unconstrained minimiser; the clamped entries are active.
-    for i in 0..N {
-        if state[i] == Bound::Free {
-            if y[i] < lo[i] {
-                x[i] = lo[i];
-                state[i] = Bound::Lower;
-            } else if y[i] > hi[i] {
-                x[i] = hi[i];
-                state[i] = Bound::Upper;
-            } else {
+    let inside = (0..N).all(|i| state[i] != Bound::Free || (y[i] >= lo[i] && y[i] <= hi[i]));
+    if inside {
+        // The unconstrained minimiser is feasible: done in one solve.
+        for i in 0..N {
+            if state[i] == Bound::Free {
                 x[i] = y[i];
             }
         }
+        let active = state.iter().filter(|s| **s != Bound::Free).count() as u32;
+        return BoxQpReport {
+            iterations: 1,
+            active,
+            converged: true,
+            min_pivot,
+        };
     }
+    // Primal active set from the feasible point clamp(0) with an empty working set: walk
+    // toward each sub-problem minimiser, adding the first bound hit; release bounds with
+    // negative multipliers one at a time. The first sub-problem is the solve above.
     let scale = 1.0 + g.amax();
     let mut iterations = 1;
-    let mut converged = state
-        .iter()
-        .all(|s| matches!(s, Bound::Free | Bound::Fixed));
-    while !converged && iterations < max_iterations {
-        iterations += 1;
-        let Some((y, _)) = reduced_solve(h, g, x, &state) else {
-            break;
+    let mut converged = false;
+    let mut pending = Some(y);
+    loop {
+        let y = match pending.take() {
+            Some(y) => y,
+            None => {
+                if iterations >= max_iterations {
+                    break;
+                }
+                iterations += 1;
+                match reduced_solve(h, g, x, &state) {
+                    Some((y, _)) => y,
+                    None => break,
+                }
+            }
         };
         // Longest feasible step toward y; the first bound hit becomes active.
         let mut alpha = 1.0;
@@ -225,7 +238,10 @@ pub fn solve_box_qp<const N: usize>(
         }
         match release {
             Some(i) => state[i] = Bound::Free,
-            None => converged = true,
+            None => {
+                converged = true;
+                break;
+            }
         }
     }
     let active = state.iter().filter(|s| **s != Bound::Free).count() as u32;

@@ -310,9 +310,12 @@ mod clarabel_agreement {
             prop_assert!(ra.converged && rc.converged);
             let f = |x: &JointVector| 0.5 * x.dot(&(n.h * x)) - n.g.dot(x);
             let (fa, fc) = (f(&xa), f(&xc));
-            // Same optimum value to 1e-10 relative, and, since f(x) − f* ≥ ½‖x − x*‖²_H on
-            // the box, the gap certifies how close the two minimisers are in the H-norm.
-            prop_assert!((fa - fc).abs() <= 1e-10 * (1.0 + fa.abs()), "f {fa} vs {fc}");
+            // The active set is never worse than the interior point (1e-10 relative), the
+            // interior point is within its accuracy (1e-8 relative) of it, and, since
+            // f(x) − f* ≥ ½‖x − x*‖²_H on the box, the gap bounds the distance of the two
+            // minimisers in the H-norm.
+            prop_assert!(fa <= fc + 1e-10 * (1.0 + fa.abs()), "active set worse: {fa} vs {fc}");
+            prop_assert!(fc - fa <= 1e-8 * (1.0 + fa.abs()), "f {fa} vs {fc}");
             let dx = xc - xa;
             prop_assert!(0.5 * dx.dot(&(n.h * dx)) <= (fc - fa).max(0.0) + 1e-11 * (1.0 + fa.abs()));
             if !thesis_w {
