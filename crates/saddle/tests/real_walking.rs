@@ -161,6 +161,11 @@ fn eq6_bias_on_real_walking() {
         / (errs.len() - 1).max(1) as f64)
         .sqrt();
     println!(
+        "columns: steps = footprint pairs used; FS = Foot Strike events c3dio lists; meas = \
+         lateral CoM half peak-to-peak; eq6 = A_y as printed; BoSml = d_SW + 2 d_h d_SL/D (m); \
+         CoMin/XCoMin = share of frames inside the eq. 9 BoS"
+    );
+    println!(
         "eq. 6 − measured: mean {mean:+.2} cm, sd {sd:.2} cm over {} trials (paper: +1 ± 1 cm)",
         errs.len()
     );
