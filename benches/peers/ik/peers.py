@@ -179,7 +179,9 @@ def run_mink(urdf12, sc, goals, tol):
     posture = mink.PostureTask(model, cost=1e-3)
     posture.set_target(qg)
     tasks.append(posture)
-    limits = [mink.ConfigurationLimit(model)]
+    # The same bounds as poise and the URDF: joint limits and 10 rad/s on every joint.
+    hinges = [model.joint(i).name for i in range(model.njnt) if model.jnt_type[i] == mujoco.mjtJoint.mjJNT_HINGE]
+    limits = [mink.ConfigurationLimit(model), mink.VelocityLimit(model, {n: 10.0 for n in hinges})]
 
     def make():
         return [mink.Configuration(model, q0.copy())]
@@ -250,12 +252,34 @@ def run_placo(urdf12, sc, goals, tol):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--scenario", required=True)
-    ap.add_argument("--urdf14", required=True)
+    ap.add_argument("--urdf14")
     ap.add_argument("--urdf12", required=True)
+    ap.add_argument("--only", default="pink,mink,placo", help="comma-separated peers to run here")
+    ap.add_argument("--rows-out", help="write this run's rows as JSON and stop (for a peer in another venv)")
+    ap.add_argument("--rows-in", help="JSON rows of peers run in another venv, merged into the table")
     a = ap.parse_args()
     sc = json.load(open(a.scenario))
     tol = sc["tolerance"]
     goals = {n: pose(sc["goal"][n]) for n in ("pelvis", "left_meta", "right_meta")}
+
+    peers = {"pink": ("pin-pink (daqp)", run_pink), "mink": ("mink (daqp)", run_mink), "placo": ("PlaCo", run_placo)}
+    rows = []
+    for key in a.only.split(","):
+        name, fn = peers[key]
+        try:
+            n, wall, cpu, final = fn(a.urdf12, sc, goals, tol)
+            rows.append((name, n, wall, cpu, final))
+        except Exception as e:
+            print(f"{name}: could not run: {e!r}", file=sys.stderr)
+            rows.append((name, None, None, None, None))
+    if a.rows_out:
+        json.dump(rows, open(a.rows_out, "w"))
+        return
+    if a.rows_in:
+        try:
+            rows += [tuple(r) for r in json.load(open(a.rows_in))]
+        except OSError as e:
+            print(f"no rows from the other venv: {e}", file=sys.stderr)
 
     try:
         nq, nv, ns, worst = fk_check(a.urdf14, sc["fk_samples"])
@@ -265,14 +289,7 @@ def main():
         print(f"Pinocchio FK check could not run: {e!r}")
 
     p = sc["poise"]
-    rows = [("poise-ik (Rust, active-set bounded WLS)", p["iterations"], p["us_per_iteration"], p["cpu_us_per_iteration"], p["final_error"])]
-    for name, fn in (("pin-pink (daqp)", run_pink), ("mink (daqp)", run_mink), ("PlaCo", run_placo)):
-        try:
-            n, wall, cpu, final = fn(a.urdf12, sc, goals, tol)
-            rows.append((name, n, wall, cpu, final))
-        except Exception as e:
-            print(f"{name}: could not run: {e!r}", file=sys.stderr)
-            rows.append((name, None, None, None, None))
+    rows.insert(0, ("poise-ik (Rust, active-set bounded WLS)", p["iterations"], p["us_per_iteration"], p["cpu_us_per_iteration"], p["final_error"]))
 
     print(f"\nScenario: 15/18-DOF biped (poise: floating support; peers: free-flyer + 12 joints), tol {tol:g} m/rad, dt {sc['dt']} s, {REPEATS} repeats")
     print(f"| solver | iterations to converge | µs/iter (wall) | µs/iter (on-CPU) | final error | ratio peer/poise (CPU) |")
