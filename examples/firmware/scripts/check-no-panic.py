@@ -57,6 +57,22 @@ def objdump(elf):
                           capture_output=True, text=True, check=True).stdout
 
 
+def symbol_sizes(elf):
+    """Start address -> size of every function symbol: bytes past a function's size are
+    alignment padding that objdump still decodes (and could misread as a branch)."""
+    exe = os.path.join(tools_dir(), "llvm-nm")
+    if not os.path.exists(exe):
+        exe = "llvm-nm"
+    out = subprocess.run([exe, "-S", "--defined-only", elf], capture_output=True,
+                         text=True, check=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) >= 4 and parts[2] in ("t", "T"):
+            sizes[int(parts[0], 16) & ~1] = int(parts[1], 16)
+    return sizes
+
+
 def count_regs(operands):
     m = REGS.search(operands)
     if not m:
@@ -86,7 +102,7 @@ def frame_bytes(mnemonic, operands):
     return None if mnemonic in ("sub", "sub.w") and operands.startswith("sp, sp, r") else 0
 
 
-def parse(text):
+def parse(text, sizes=None):
     funcs = {}  # start -> dict(name, insns)
     cur = None
     for line in text.splitlines():
@@ -97,7 +113,10 @@ def parse(text):
             continue
         m = INSN.match(line)
         if m and cur is not None:
-            cur["insns"].append((int(m.group(1), 16), m.group(2), m.group(3)))
+            addr = int(m.group(1), 16)
+            size = (sizes or {}).get(cur["start"])
+            if size is None or addr < cur["start"] + size:
+                cur["insns"].append((addr, m.group(2), m.group(3)))
     # Drop local labels that objdump prints as headers inside a function ($t/$d
     # mapping symbols do not appear with -d; __stext-style aliases might).
     starts = sorted(funcs)
@@ -198,7 +217,7 @@ def main():
         return 2
     elf = sys.argv[1]
     root_names = sys.argv[2:] or ["SysTick"]
-    funcs, starts = parse(objdump(elf))
+    funcs, starts = parse(objdump(elf), symbol_sizes(elf))
     by_name = {f["name"]: s for s, f in funcs.items()}
     graph, indirect, traps, frames, dynamic = build(funcs, starts)
     sinks = {s for s, f in funcs.items() if any(k in f["name"] for k in PANIC_SINKS)}

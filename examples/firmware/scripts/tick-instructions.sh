@@ -24,8 +24,19 @@ per_call() { # $1 = function, $2 = mode
 }
 per_call poise_host_tick tick
 per_call poise_host_fk fk
-f64ops() { # $1 = mode: F64 ALU ops (IR level) of the whole run
-  valgrind --tool=lackey --detailed-counts=yes "$EXE" "$1" 2>&1 >/dev/null | awk '/F64/ && /alu/ { print }' | head -1
+# FP share: lackey's IR-level ALU op counts of the tick run minus the prepare-only run.
+# On x86-64 scalar f64 arithmetic is SSE2, which VEX types as V128 (plus F64 for
+# conversions), so (ΔV128 + ΔF64) ALU ops per tick bounds the f64 operations that are
+# soft-float calls on the Cortex-M4F.
+lackey() { # $1 = mode → "guest_instrs f64_alu v128_alu"
+  valgrind --tool=lackey --detailed-counts=yes "$EXE" "$1" 2>&1 >/dev/null | awk '
+    /guest instrs:/ { gsub(",", "", $NF); g = $NF }
+    $2 == "F64"  { gsub(",", "", $NF); f = $NF }
+    $2 == "V128" { gsub(",", "", $NF); v = $NF }
+    END { print g, f, v }'
 }
-echo "lackey (prepare):"; valgrind --tool=lackey --detailed-counts=yes "$EXE" prepare 2>&1 >/dev/null | grep -E "F64|total:|guest instrs" | head -8
-echo "lackey (tick):";    valgrind --tool=lackey --detailed-counts=yes "$EXE" tick    2>&1 >/dev/null | grep -E "F64|total:|guest instrs" | head -8
+read -r g0 f0 v0 < <(lackey prepare)
+read -r g1 f1 v1 < <(lackey tick)
+ticks=$(grep -o '^ticked [0-9]*' <("$EXE" tick) | cut -d' ' -f2)
+awk -v g="$((g1 - g0))" -v fp="$((f1 - f0 + v1 - v0))" -v n="$ticks" 'BEGIN {
+  printf "lackey: %d ticks, %.0f guest instructions and %.0f FP/SIMD ALU ops per tick (%.1f%% FP)\n", n, g / n, fp / n, 100 * fp / g }'

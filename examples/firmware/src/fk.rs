@@ -10,9 +10,11 @@
 //! the odometry untouched (the sample it gives is invalid-input, and the next good
 //! reading continues from the last good anchor).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use poise::{Contact, FootSample, Sample};
-use poise_ik::{Biped, BipedFrames, BipedJoints, IkError, LegJoints, SegmentMasses, Side};
+use poise_ik::{
+    Biped, BipedFrames, BipedJoints, IkError, LegFrames, LegJoints, SegmentMasses, Side,
+};
 
 /// One reading of the exoskeleton's sensors (what the DMA puts in the sensor buffer).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,6 +40,40 @@ struct Anchor {
     side: Side,
     heel: bool,
     world: Vector3<f64>,
+}
+
+/// The points of one foot FK gives, in the level pelvis-origin frame (m; unit axes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct FootPoints {
+    heel: Vector3<f64>,
+    meta: Vector3<f64>,
+    toe: Vector3<f64>,
+    /// The sole's x axis (forward).
+    forward: Vector3<f64>,
+    /// The sole's y axis (left).
+    lateral: Vector3<f64>,
+}
+
+impl FootPoints {
+    /// The foot of `side` (destructured: no index, no bounds check).
+    fn of(points: &[FootPoints; 2], side: Side) -> &FootPoints {
+        let [left, right] = points;
+        match side {
+            Side::Left => left,
+            Side::Right => right,
+        }
+    }
+
+    fn new(l: &LegFrames, rot: &Matrix3<f64>) -> Self {
+        let m = rot * l.meta.rotation;
+        Self {
+            heel: rot * l.heel.translation,
+            meta: rot * l.meta.translation,
+            toe: rot * l.toe.translation,
+            forward: m.column(0).into_owned(),
+            lateral: m.column(1).into_owned(),
+        }
+    }
 }
 
 /// FK of the 14-DOF biped plus leg odometry.
@@ -97,30 +133,32 @@ impl FootKinematics {
     #[must_use]
     pub fn sample(&mut self, r: &JointReading) -> Sample {
         let [yaw, pitch, roll] = r.pelvis_ypr.map(f64::from);
-        let pelvis = poise_ik::Pose {
-            rotation: poise_ik::rotation_zyx(yaw, pitch, roll),
-            translation: Vector3::zeros(),
-        };
+        let rot = poise_ik::rotation_zyx(yaw, pitch, roll);
+        // FK in the pelvis frame (Biped::leg_frames, eq. 8.30), then only the points
+        // used are turned into the level, pelvis-origin frame: the same numbers as
+        // `Biped::fk` with pelvis pose (R, 0) and `whole_body_com` (linear in the
+        // positions), without composing all 18 leg frames with R (a third of the FK).
         let joints = BipedJoints {
             left: leg(r.left),
             right: leg(r.right),
         };
-        let frames = self.biped.fk(&pelvis, &joints);
-        let offset = self.odometry(r, &frames);
-        let com = poise_ik::whole_body_com(&self.biped, &self.masses, &frames) + offset;
-        let feet = [Side::Left, Side::Right].map(|s| self.foot(r, &frames, s, offset));
+        let local = BipedFrames {
+            pelvis: poise_ik::Pose::IDENTITY,
+            left: self.biped.leg_frames(Side::Left, &joints.left),
+            right: self.biped.leg_frames(Side::Right, &joints.right),
+        };
+        let points = [Side::Left, Side::Right].map(|s| FootPoints::new(local.leg(s), &rot));
+        let offset = self.odometry(r, &points);
+        let com = rot * poise_ik::whole_body_com(&self.biped, &self.masses, &local) + offset;
+        let feet = [Side::Left, Side::Right].map(|s| self.foot(r, &points, s, offset));
         Sample::new(r.t, com, None, feet)
     }
 
     /// World offset of the pelvis-origin FK frame, updating the anchor.
-    fn odometry(&mut self, r: &JointReading, frames: &BipedFrames) -> Vector3<f64> {
+    fn odometry(&mut self, r: &JointReading, points: &[FootPoints; 2]) -> Vector3<f64> {
         let point = |side: Side, heel: bool| {
-            let l = frames.leg(side);
-            if heel {
-                l.heel.translation
-            } else {
-                l.toe.translation
-            }
+            let p = FootPoints::of(points, side);
+            if heel { p.heel } else { p.toe }
         };
         let loaded = |s: Side| {
             let i = index(s);
@@ -156,22 +194,22 @@ impl FootKinematics {
     fn foot(
         &self,
         r: &JointReading,
-        frames: &BipedFrames,
+        points: &[FootPoints; 2],
         side: Side,
         offset: Vector3<f64>,
     ) -> FootSample {
-        let l = frames.leg(side);
         let i = index(side);
-        let heel = l.heel.translation + offset;
-        let meta = l.meta.translation + offset;
-        let lateral = l.meta.rotation.column(1).into_owned() * self.half_foot_width;
+        let p = FootPoints::of(points, side);
+        let heel = p.heel + offset;
+        let meta = p.meta + offset;
+        let lateral = p.lateral * self.half_foot_width;
         let (mt1, mt5) = match side {
             Side::Left => (meta - lateral, meta + lateral),
             Side::Right => (meta + lateral, meta - lateral),
         };
-        let toe = l.toe.translation + offset;
+        let toe = p.toe + offset;
         let cop = (heel * 2.0 + mt1 + mt5) * 0.25;
-        let fwd = l.meta.rotation.column(0);
+        let fwd = p.forward;
         let pitch = libm::atan2(fwd.z, libm::hypot(fwd.x, fwd.y));
         FootSample {
             cop,

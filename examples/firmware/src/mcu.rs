@@ -110,7 +110,11 @@ fn main() -> ! {
         w.store(0b1111, Ordering::Relaxed);
     }
     match setup() {
-        Some(fw) => interrupt::free(|cs| *HANDOFF.borrow(cs).borrow_mut() = Slot::Ready(fw)),
+        Some(fw) => interrupt::free(|cs| {
+            if let Ok(mut slot) = HANDOFF.borrow(cs).try_borrow_mut() {
+                *slot = Slot::Ready(fw);
+            }
+        }),
         None => POISE_STATUS.store(2, Ordering::Relaxed),
     }
     let mut syst = cp.SYST;
