@@ -76,8 +76,10 @@ pub struct SipFromCog {
 }
 
 /// Builds the SIP from the COG position `cog` relative to the pivot (m), the COG
-/// velocity `velocity` (m/s), the body and its heading (rad). With `reorient` the body
-/// yaw is the model's ψ (paper, §6); without it the body keeps its measured heading.
+/// velocity `velocity` (m/s), the body and its heading (rad). The fall direction is that
+/// of the horizontal COG velocity (§6: atan2(v_y, v_x)). With `reorient` the body faces
+/// the fall direction turned by the model's yaw (0, π, ∓π/2: the minimal rotation of §6);
+/// without it the body keeps its measured heading.
 pub fn sip_from_cog(
     body: &Body,
     cog: &Vector3<f64>,
@@ -113,11 +115,14 @@ pub fn sip_from_cog(
     };
     let theta = acos_clamped(cog.z / l);
     let model = RecoveryModel::select(fall_direction, heading);
-    let psi = if reorient {
-        model.body_yaw()
+    // Body heading in the model: the fall direction turned by the model's yaw (minimal
+    // rotation, §6) or the measured heading; ψ is that heading relative to the leg frame.
+    let body_heading = if reorient {
+        fall_direction + model.body_yaw()
     } else {
-        wrap_angle(heading - theta_z)
+        heading
     };
+    let psi = wrap_angle(body_heading - theta_z);
     let inertia: Matrix3<f64> = inertia_in_leg_frame(&body.inertia, psi);
     let sip = Sip::new(body.mass, l, inertia, gravity)?;
     let (omega, gamma) = sip.rates_from_cog_velocity(theta_z, theta, velocity)?;
