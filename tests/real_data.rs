@@ -309,3 +309,44 @@ fn appendix_b_com_against_vicon_centre_of_mass() {
     // rest within 1-2 cm.
     assert!(r3[0] < 0.10 && r3[1] < 0.03 && r3[2] < 0.05, "{r3:?}");
 }
+
+#[test]
+fn ground_level_static_trial_vs_heel_minima() {
+    let Some(d) = common::data_dir() else {
+        println!("SKIPPED: ../shared/data not found");
+        return;
+    };
+    println!(
+        "\nz_CoPg (eq. B.2) from the static trial vs the running minima of the walking trial (mm):"
+    );
+    for path in common::all_files() {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.contains("_C") {
+            continue;
+        }
+        let id = &name[..7];
+        let st = common::load(&d.join(format!("schreiber_moissenet_2019/{id}_ST.c3d")));
+        let map = MarkerMap::resolve(Preset::Any, st.labels.iter().map(String::as_str));
+        let fm = map.read(&st.frames[0]);
+        let (Some(l), Some(r)) = (fm.feet[0], fm.feet[1]) else {
+            panic!("{id}: static feet missing")
+        };
+        let fixed = poise::appendix_b::GroundLevel::from_static(&l, &r);
+        let t = common::load(&path);
+        let map = MarkerMap::resolve(Preset::Any, t.labels.iter().map(String::as_str));
+        let mut front = MarkerFrontEnd::new(FrontEndSettings::default(), map, t.rate).unwrap();
+        for (k, f) in t.frames.iter().enumerate() {
+            let _ = front.push(t.times[k], f, &t.plates[k]);
+        }
+        let g = front.ground().z_copg;
+        let dl = (g[0] - fixed.z_copg[0]) * 1000.0;
+        let dr = (g[1] - fixed.z_copg[1]) * 1000.0;
+        println!(
+            "  {name}: static L {:.1} R {:.1}; minima − static L {dl:+.1} R {dr:+.1}",
+            fixed.z_copg[0] * 1000.0,
+            fixed.z_copg[1] * 1000.0
+        );
+        // Both see a flat foot on the floor: within a centimetre.
+        assert!(dl.abs() < 10.0 && dr.abs() < 10.0, "{name}");
+    }
+}
