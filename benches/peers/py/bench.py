@@ -1,0 +1,160 @@
+"""poise (vectorised, Rust) vs plain numpy vs gaitalytics on margins of stability.
+
+1. 10^6 samples of walking (eq. 5-7 gait generator): poise.assess (full verdicts) and
+   poise.saddle_evaluate (frame, XCoM, BoS margins) vs the same XCoM, saddle frame, BoS
+   margin and Hof MoS in plain numpy (vectorised, no Python loop).
+2. One real recording (gaitalytics' treadmill_events.c3d): poise.assess_markers on the
+   whole trial vs gaitalytics' SpatialFeatures (its margin of stability per cycle).
+"""
+from __future__ import annotations
+
+import pathlib
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import poise
+
+G = 9.80665
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+DATA = ROOT.parent / "shared" / "data"
+
+
+def best(f, repeat=3):
+    ts = []
+    out = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = f()
+        ts.append(time.perf_counter() - t0)
+    return min(ts), statistics.median(ts), out
+
+
+def numpy_margins(left, right, h, com, vel, dh=0.10):
+    """Saddle frame (vector form), XCoM with l = support leg, BoS signed distance, MoS ML."""
+    d = left - right
+    D = np.hypot(d[:, 0], d[:, 1])
+    u = d / D[:, None]
+    xh = np.c_[u[:, 1], -u[:, 0]]
+    s0 = right + 0.5 * d  # equal legs: t = 1/2
+    r = com[:, :2] - s0
+    y = np.sum(r * u, 1)
+    lsup = np.where(y >= 0, h, h)
+    w0 = np.sqrt(G / lsup)
+    xcom = com[:, :2] + vel[:, :2] / w0[:, None]
+    rx = xcom - s0
+    px, py_ = np.sum(rx * xh, 1), np.sum(rx * u, 1)
+    rad = np.where(py_ >= 0, np.hypot(*(left - s0).T), np.hypot(*(right - s0).T))
+    # Signed distance to {|x| <= dh} ∩ {x^2 + y^2 <= r^2} (per half plane).
+    ax = np.abs(px)
+    rho = np.hypot(px, py_)
+    inside = (ax <= dh) & (rho <= rad)
+    d_strip = dh - ax
+    d_disc = rad - rho
+    corner_y = np.sqrt(np.maximum(rad**2 - dh**2, 0))
+    d_corner = np.hypot(ax - dh, np.abs(py_) - corner_y)
+    out_dist = np.where(
+        (ax > dh) & (np.abs(py_) <= corner_y), ax - dh,
+        np.where((rho > rad) & (ax <= dh * rho / rad), rho - rad, d_corner))
+    margin = np.where(inside, np.minimum(d_strip, d_disc), -out_dist)
+    mos_l = left[:, 1] - xcom[:, 1]
+    mos_r = xcom[:, 1] - right[:, 1]
+    return xcom, margin, mos_l, mos_r
+
+
+def synthetic(n):
+    t = np.arange(n) * 0.01
+    g = poise.gait_trajectory(t)
+    left = np.c_[g["left"], np.zeros(n)]
+    right = np.c_[g["right"], np.zeros(n)]
+    return t, g["com"], g["com_velocity"], left, right
+
+
+def main() -> int:
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
+    t, com, vel, left, right = synthetic(n)
+    h = poise.default_settings("gait")["leg_length"]
+    rows = []
+    tb, tm, v = best(lambda: poise.assess(t, com, left, right, com_velocity=vel,
+                                          subject={"leg_length_left": h, "leg_length_right": h}))
+    rows.append(("poise.assess (full verdict)", n, tb, tm))
+    ts, tsm, s = best(lambda: poise.saddle_evaluate(left[:, :2], right[:, :2], h, h, com, vel, 70.0))
+    rows.append(("poise.saddle_evaluate (frame, U, XCoM, margins)", n, ts, tsm))
+    tn, tnm, (xc, marg, ml, mr) = best(lambda: numpy_margins(left[:, :2], right[:, :2], h, com, vel))
+    rows.append(("plain numpy (frame, XCoM, BoS margin, MoS ML)", n, tn, tnm))
+    err_x = np.nanmax(np.abs(xc - s["xcom"]))
+    err_m = np.nanmax(np.abs(marg - s["xcom_margin"]))
+    print(f"check: max |XCoM numpy - poise| = {err_x:.2e} m, max |margin numpy - poise| = {err_m:.2e} m")
+
+    trial = DATA / "gaitalytics" / "treadmill_events.c3d"
+    rec_rows = []
+    if trial.exists():
+        rec = poise.import_c3d(trial)
+        f = rec["markers"].shape[0]
+        tp, tpm, _ = best(lambda: poise.assess_markers(rec["labels"], rec["markers"], rec["rate"],
+                                                       subject={"mass": 55.3, "height": 1.72}))
+        tio, tiom, _ = best(lambda: poise.import_c3d(trial))
+        rec_rows.append(("poise.import_c3d + assess_markers", f, tp + tio, tpm + tiom))
+        try:
+            ga = gaitalytics_mos(trial)
+            if ga is not None:
+                rec_rows.append(("gaitalytics load + segment + SpatialFeatures (MoS)", f, ga[0], ga[1]))
+        except Exception as e:  # a peer failing is reported, not fatal
+            print(f"gaitalytics: failed: {type(e).__name__}: {e}")
+    else:
+        print(f"SKIPPED: {trial} not found")
+
+    print()
+    print(f"{'scenario':52s} {'samples':>9s} {'best s':>9s} {'median s':>9s} {'µs/sample':>10s} {'ratio':>8s}")
+    base = rows[0][2]
+    for name, k, b, m in rows:
+        print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {1e6 * b / k:10.3f} {b / base:8.2f}")
+    if rec_rows:
+        base = rec_rows[0][2]
+        for name, k, b, m in rec_rows:
+            print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {1e6 * b / k:10.3f} {b / base:8.2f}")
+    print("ratio = time / first row of its group (poise); > 1 means slower than poise")
+    return 0
+
+
+def gaitalytics_mos(trial):
+    try:
+        from gaitalytics import api, features
+    except ImportError:
+        print("gaitalytics: not installed, skipped")
+        return None
+    import tempfile
+
+    cfg = tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False)
+    cfg.write("""analysis:
+  markers: []
+mapping:
+  markers:
+    l_heel: "LHEE"
+    r_heel: "RHEE"
+    l_toe: "LMT2"
+    r_toe: "RMT2"
+    l_ant_hip: "LASIS"
+    r_ant_hip: "RASIS"
+    l_post_hip: "LPSIS"
+    r_post_hip: "RPSIS"
+""")
+    cfg.close()
+    config = api.load_config(cfg.name)
+
+    def run():
+        trial_ = api.load_c3d_trial(trial, config)
+        cycles = api.segment_trial(trial_)
+        return api.calculate_features(cycles, config, methods=[features.SpatialFeatures])
+
+    tb, tm, out = best(run, repeat=2)
+    names = [str(x) for x in out.coords["feature"].values]
+    mos = [x for x in names if "margin" in x.lower() or "mos" in x.lower()]
+    print(f"gaitalytics: {len(names)} features, margin-of-stability features: {mos[:6]}")
+    return tb, tm
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,223 @@
+//! numpy in, numpy out: shape-checked copies of the caller's arrays (so Rust can work
+//! with the GIL released), and tables of result columns turned into dicts of arrays.
+
+use numpy::ndarray::{Array1, Array2};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::error::{Error, Result};
+
+/// Reads `obj` (anything `numpy.asarray` accepts) as float64 rows of `K` numbers, shape
+/// `(N, K)`.
+pub(crate) fn rows<const K: usize>(what: &str, obj: &Bound<'_, PyAny>) -> Result<Vec<[f64; K]>> {
+    let arr = as_f64(what, obj)?;
+    let shape = arr.shape().to_vec();
+    let view = arr.as_array();
+    let (n, k) = match shape.as_slice() {
+        [n, k] => (*n, *k),
+        _ => return Err(shape_error::<K>(what, &shape)),
+    };
+    if k != K {
+        return Err(shape_error::<K>(what, &shape));
+    }
+    let mut out = Vec::with_capacity(n);
+    for r in view.rows() {
+        let mut row = [0.0; K];
+        for (dst, src) in row.iter_mut().zip(r.iter()) {
+            *dst = *src;
+        }
+        out.push(row);
+    }
+    Ok(out)
+}
+
+/// Reads a 1-D float64 array of any length.
+pub(crate) fn vector(what: &str, obj: &Bound<'_, PyAny>) -> Result<Vec<f64>> {
+    let arr = as_f64(what, obj)?;
+    let shape = arr.shape().to_vec();
+    if shape.len() != 1 {
+        return Err(Error::input(
+            what,
+            format!("expected a 1-D array, got shape {}", fmt_shape(&shape)),
+        ));
+    }
+    Ok(arr.as_array().iter().copied().collect())
+}
+
+/// Reads a per-sample column of `n` values: a scalar is repeated, an array must have
+/// shape `(n,)`.
+pub(crate) fn column(what: &str, obj: &Bound<'_, PyAny>, n: usize) -> Result<Vec<f64>> {
+    if let Ok(x) = obj.extract::<f64>() {
+        return Ok(vec![x; n]);
+    }
+    let v = vector(what, obj)?;
+    if v.len() != n {
+        return Err(Error::input(
+            what,
+            format!("expected {n} values (one per sample), got {}", v.len()),
+        ));
+    }
+    Ok(v)
+}
+
+/// Reads a 2-D float64 array, returned with its shape (rows, cols), row-major.
+pub(crate) fn matrix(what: &str, obj: &Bound<'_, PyAny>) -> Result<(usize, usize, Vec<f64>)> {
+    let arr = as_f64(what, obj)?;
+    let shape = arr.shape().to_vec();
+    match shape.as_slice() {
+        [r, c] => Ok((*r, *c, arr.as_array().iter().copied().collect())),
+        _ => Err(Error::input(
+            what,
+            format!("expected a 2-D array, got shape {}", fmt_shape(&shape)),
+        )),
+    }
+}
+
+/// Reads a 3-D float64 array of shape `(A, B, k)`, returned as (A, B, row-major data).
+pub(crate) fn cube(
+    what: &str,
+    obj: &Bound<'_, PyAny>,
+    k: usize,
+) -> Result<(usize, usize, Vec<f64>)> {
+    let arr = as_f64(what, obj)?;
+    let shape = arr.shape().to_vec();
+    match shape.as_slice() {
+        [a, b, kk] if *kk == k => Ok((*a, *b, arr.as_array().iter().copied().collect())),
+        _ => Err(Error::input(
+            what,
+            format!(
+                "expected shape (frames, count, {k}), got {}",
+                fmt_shape(&shape)
+            ),
+        )),
+    }
+}
+
+/// Checks that every array has `n` rows.
+pub(crate) fn same_length(n: usize, others: &[(&str, usize)]) -> Result<()> {
+    for (what, len) in others {
+        if *len != n {
+            return Err(Error::input(
+                what,
+                format!("has {len} rows, the first array has {n}: one row per sample"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn as_f64<'py>(
+    what: &str,
+    obj: &Bound<'py, PyAny>,
+) -> Result<PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
+    obj.extract::<PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
+        .map_err(|_| {
+            Error::input(
+                what,
+                format!(
+                    "expected an array of numbers, got {}",
+                    obj.get_type()
+                        .name()
+                        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+                ),
+            )
+        })
+}
+
+fn shape_error<const K: usize>(what: &str, shape: &[usize]) -> Error {
+    Error::input(
+        what,
+        format!("expected shape (N, {K}), got {}", fmt_shape(shape)),
+    )
+}
+
+fn fmt_shape(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// One output column.
+pub(crate) enum Col {
+    /// `(N,)` float64.
+    F(Vec<f64>),
+    /// `(N, K)` float64, row-major, with K.
+    Fk(Vec<f64>, usize),
+    /// `(N,)` bool.
+    B(Vec<bool>),
+    /// `(N,)` int64.
+    I(Vec<i64>),
+    /// `(N,)` int8 codes into a list of names (the Python side maps them to strings).
+    Code(Vec<i8>),
+    /// A Python list of strings.
+    S(Vec<String>),
+}
+
+/// Named result columns, in order; becomes a `dict[str, numpy.ndarray]`.
+#[derive(Default)]
+pub(crate) struct Table {
+    cols: Vec<(&'static str, Col)>,
+}
+
+impl Table {
+    /// Adds a column.
+    pub(crate) fn put(&mut self, name: &'static str, col: Col) -> &mut Self {
+        self.cols.push((name, col));
+        self
+    }
+
+    /// Adds an `(N,)` column.
+    pub(crate) fn f(&mut self, name: &'static str, v: Vec<f64>) -> &mut Self {
+        self.put(name, Col::F(v))
+    }
+
+    /// Adds an `(N, K)` column from rows.
+    pub(crate) fn fk<const K: usize>(&mut self, name: &'static str, v: Vec<[f64; K]>) -> &mut Self {
+        self.put(name, Col::Fk(v.into_iter().flatten().collect(), K))
+    }
+
+    /// Adds a bool column.
+    pub(crate) fn b(&mut self, name: &'static str, v: Vec<bool>) -> &mut Self {
+        self.put(name, Col::B(v))
+    }
+
+    /// The dict of arrays.
+    pub(crate) fn into_dict(self, py: Python<'_>) -> Result<Bound<'_, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, col) in self.cols {
+            match col {
+                Col::F(v) => d.set_item(name, Array1::from(v).into_pyarray(py))?,
+                Col::Fk(v, k) => {
+                    let n = v.len() / k.max(1);
+                    let a = Array2::from_shape_vec((n, k), v).map_err(|e| Error::input(name, e))?;
+                    d.set_item(name, a.into_pyarray(py))?;
+                }
+                Col::B(v) => d.set_item(name, Array1::from(v).into_pyarray(py))?,
+                Col::I(v) => d.set_item(name, Array1::from(v).into_pyarray(py))?,
+                Col::Code(v) => d.set_item(name, Array1::from(v).into_pyarray(py))?,
+                Col::S(v) => d.set_item(name, v)?,
+            }
+        }
+        Ok(d)
+    }
+}
+
+/// Flattens row-major `(rows, cols)` data into a 2-D array.
+pub(crate) fn array2<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    v: Vec<f64>,
+) -> Result<Bound<'py, numpy::PyArray2<f64>>> {
+    let a = Array2::from_shape_vec((rows, cols), v).map_err(|e| Error::input("result", e))?;
+    Ok(a.into_pyarray(py))
+}

@@ -1,0 +1,362 @@
+//! The facade over whole recordings: [`poise::Assessor`] on arrays of samples, and the
+//! marker front end + assessor on arrays of marker frames (verdicts, gait events, steps).
+
+use nalgebra::{Vector2, Vector3};
+use poise::{
+    Assessor, AssessorSettings, Contact, FootSample, FrontEndSettings, MAX_PLATES, MarkerFrontEnd,
+    MarkerMap, PlateSample, Preset, Role, Sample, Subject,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{Col, Table, column, rows, same_length};
+use crate::error::{Error, Result};
+use crate::settings::merged;
+use crate::verdicts::VerdictColumns;
+
+fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+/// Contacts: bools (on/off) or codes 0 unknown, 1 off, 2 on, 3 heel, 4 toe.
+fn contacts(what: &str, obj: Option<&Bound<'_, PyAny>>, n: usize) -> Result<Vec<Contact>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(vec![Contact::Unknown; n]);
+    };
+    let codes = column(what, obj, n)?;
+    codes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| match *c as i64 {
+            _ if !c.is_finite() || c.fract() != 0.0 => {
+                Err(Error::at(i, format!("{what}: {c} is not a contact code")))
+            }
+            0 => Ok(Contact::Unknown),
+            1 => Ok(Contact::Off),
+            2 => Ok(Contact::On),
+            3 => Ok(Contact::Heel),
+            4 => Ok(Contact::Toe),
+            _ => Err(Error::at(
+                i,
+                format!(
+                    "{what}: {c} is not a contact code (0 unknown, 1 off, 2 on, 3 heel, 4 toe)"
+                ),
+            )),
+        })
+        .collect()
+}
+
+fn optional_rows<const K: usize>(
+    what: &str,
+    obj: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> Result<Option<Vec<[f64; K]>>> {
+    match obj.filter(|o| !o.is_none()) {
+        None => Ok(None),
+        Some(o) => {
+            let r = rows::<K>(what, o)?;
+            same_length(n, &[(what, r.len())])?;
+            Ok(Some(r))
+        }
+    }
+}
+
+/// The subject: the default, `Subject.from_height` when only mass/height are given, the
+/// rest laid over by serde.
+pub(crate) fn subject(obj: Option<&Bound<'_, PyAny>>) -> Result<Subject> {
+    let Some(d) = obj.filter(|o| !o.is_none()) else {
+        return Ok(Subject::default());
+    };
+    let get = |k: &str| -> Result<Option<f64>> {
+        Ok(match d.get_item(k) {
+            Ok(v) if !v.is_none() => Some(
+                v.extract::<f64>()
+                    .map_err(|_| Error::settings("subject", format!("{k} must be a number")))?,
+            ),
+            _ => None,
+        })
+    };
+    let base = match (get("mass")?, get("height")?) {
+        (Some(m), Some(h)) => Subject::from_height(m, h),
+        (Some(m), None) => Subject::from_height(m, Subject::default().height),
+        (None, Some(h)) => Subject::from_height(Subject::default().mass, h),
+        (None, None) => Subject::default(),
+    };
+    let s: Subject = crate::settings::merged_onto("subject", base, Some(d))?;
+    s.validate().map_err(|e| Error::settings("subject", e))?;
+    Ok(s)
+}
+
+fn assessor(
+    subject_obj: Option<&Bound<'_, PyAny>>,
+    settings: Option<&Bound<'_, PyAny>>,
+) -> Result<Assessor> {
+    let s: AssessorSettings = merged("settings", settings)?;
+    Assessor::new(s, subject(subject_obj)?).map_err(|e| Error::settings("settings", e))
+}
+
+/// The Assessor over N samples given as arrays (one verdict per row, in order).
+#[pyfunction]
+#[pyo3(signature = (t, com, left_cop, right_cop, *, com_velocity=None, com_acceleration=None,
+    left_contact=None, right_contact=None, cop=None, subject=None, settings=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assess<'py>(
+    py: Python<'py>,
+    t: &Bound<'py, PyAny>,
+    com: &Bound<'py, PyAny>,
+    left_cop: &Bound<'py, PyAny>,
+    right_cop: &Bound<'py, PyAny>,
+    com_velocity: Option<&Bound<'py, PyAny>>,
+    com_acceleration: Option<&Bound<'py, PyAny>>,
+    left_contact: Option<&Bound<'py, PyAny>>,
+    right_contact: Option<&Bound<'py, PyAny>>,
+    cop: Option<&Bound<'py, PyAny>>,
+    subject: Option<&Bound<'py, PyAny>>,
+    settings: Option<&Bound<'py, PyAny>>,
+) -> Result<Bound<'py, PyDict>> {
+    let mut a = assessor(subject, settings)?;
+    let c = rows::<3>("com", com)?;
+    let n = c.len();
+    let ts = column("t", t, n)?;
+    let l = rows::<3>("left_cop", left_cop)?;
+    let r = rows::<3>("right_cop", right_cop)?;
+    same_length(n, &[("left_cop", l.len()), ("right_cop", r.len())])?;
+    let v = optional_rows::<3>("com_velocity", com_velocity, n)?;
+    let acc = optional_rows::<3>("com_acceleration", com_acceleration, n)?;
+    let cp = optional_rows::<2>("cop", cop, n)?;
+    let lc = contacts("left_contact", left_contact, n)?;
+    let rc = contacts("right_contact", right_contact, n)?;
+    let cols = py.detach(|| {
+        let mut out = VerdictColumns::with_capacity(n);
+        for i in 0..n {
+            let feet = [
+                FootSample::from_cop(v3(l[i]), lc[i]),
+                FootSample::from_cop(v3(r[i]), rc[i]),
+            ];
+            let mut s = Sample::new(ts[i], v3(c[i]), v.as_ref().map(|v| v3(v[i])), feet);
+            s.com_acceleration = acc.as_ref().map(|a| v3(a[i]));
+            s.cop = cp.as_ref().map(|p| Vector2::new(p[i][0], p[i][1]));
+            out.push(&a.assess(&s));
+        }
+        out
+    });
+    cols.into_dict(py)
+}
+
+/// A marker preset by name, with the names the CLI's `--markers` accepts.
+pub(crate) fn preset(name: &str) -> Result<Preset> {
+    Ok(
+        match name
+            .to_ascii_lowercase()
+            .replace(['-', '_', ' '], "")
+            .as_str()
+        {
+            "any" => Preset::Any,
+            "plugingait" | "pig" => Preset::PlugInGait,
+            "isb" => Preset::Isb,
+            "hbm2" => Preset::Hbm2,
+            "opensim" => Preset::OpenSim,
+            "fullbody2009" | "fullbody" => Preset::FullBody2009,
+            _ => {
+                return Err(Error::input(
+                    "preset",
+                    format!(
+                        "unknown preset {name:?}; known: any, plug-in-gait, isb, hbm2, opensim, fullbody2009"
+                    ),
+                ));
+            }
+        },
+    )
+}
+
+fn role(name: &str) -> Option<Role> {
+    let key = name.to_ascii_lowercase().replace(['_', '-'], " ");
+    Role::ALL
+        .into_iter()
+        .find(|r| r.name().to_ascii_lowercase() == key)
+}
+
+/// Marker frames → front end (CoM, CoPs, contacts, events) → Assessor, whole recording.
+#[pyfunction]
+#[pyo3(signature = (labels, markers, rate, *, t0=0.0, plates=None, subject=None, preset="any",
+    mapping=None, settings=None, front_end=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assess_markers<'py>(
+    py: Python<'py>,
+    labels: Vec<String>,
+    markers: &Bound<'py, PyAny>,
+    rate: f64,
+    t0: f64,
+    plates: Option<&Bound<'py, PyAny>>,
+    subject: Option<&Bound<'py, PyAny>>,
+    preset: &str,
+    mapping: Option<&Bound<'py, PyDict>>,
+    settings: Option<&Bound<'py, PyAny>>,
+    front_end: Option<&Bound<'py, PyAny>>,
+) -> Result<Bound<'py, PyDict>> {
+    let (frames, m, data) = crate::arrays::cube("markers", markers, 3)?;
+    if m != labels.len() {
+        return Err(Error::input(
+            "markers",
+            format!("has {m} markers per frame, labels has {}", labels.len()),
+        ));
+    }
+    let mut map = MarkerMap::resolve(self::preset(preset)?, labels.iter().map(String::as_str));
+    if let Some(d) = mapping {
+        for (k, v) in d.iter() {
+            let rn: String = k.extract()?;
+            let label: String = v.extract()?;
+            let r = role(&rn).ok_or_else(|| {
+                let known: Vec<&str> = Role::ALL.iter().map(|r| r.name()).collect();
+                Error::input(
+                    "mapping",
+                    format!("unknown role {rn:?}; known: {}", known.join(", ")),
+                )
+            })?;
+            if !map.map_label(r, &label, labels.iter().map(String::as_str)) {
+                return Err(Error::MissingMarker(format!(
+                    "mapping: no marker labelled {label:?} for {rn}"
+                )));
+            }
+        }
+    }
+    if let Err(e) = map.check() {
+        return Err(Error::MissingMarker(format!(
+            "markers: {e} (labels: {})",
+            labels.join(", ")
+        )));
+    }
+    let fe: FrontEndSettings = merged("front_end", front_end)?;
+    let mut front =
+        MarkerFrontEnd::new(fe, map, rate).map_err(|e| Error::settings("front_end", e))?;
+    let mut a = assessor(subject, settings)?;
+    let pl = match plates.filter(|o| !o.is_none()) {
+        None => None,
+        Some(o) => {
+            let (pf, np, pd) = crate::arrays::cube("plates", o, 5)?;
+            if pf != frames || np > MAX_PLATES {
+                return Err(Error::input(
+                    "plates",
+                    format!(
+                        "expected shape ({frames}, P <= {MAX_PLATES}, 5): fx, fy, fz (N), cop x, y (m); got ({pf}, {np}, 5)"
+                    ),
+                ));
+            }
+            Some((np, pd))
+        }
+    };
+    let out = py.detach(move || {
+        let mut cols = VerdictColumns::with_capacity(frames);
+        let mut ev = Events::default();
+        let mut frame = vec![[0.0; 3]; m];
+        for f in 0..frames {
+            for (j, p) in frame.iter_mut().enumerate() {
+                let k = (f * m + j) * 3;
+                *p = [data[k], data[k + 1], data[k + 2]];
+            }
+            let mut ps: [Option<PlateSample>; MAX_PLATES] = [None; MAX_PLATES];
+            if let Some((np, pd)) = &pl {
+                for (j, slot) in ps.iter_mut().enumerate().take(*np) {
+                    let k = (f * np + j) * 5;
+                    *slot = Some(PlateSample {
+                        force: Vector3::new(pd[k], pd[k + 1], pd[k + 2]),
+                        cop: Vector2::new(pd[k + 3], pd[k + 4]),
+                    });
+                }
+            }
+            let o = front.push(t0 + f as f64 / rate, &frame, &ps);
+            ev.take(&o);
+            if let Some(s) = o.sample {
+                cols.push(&a.assess(&s));
+            }
+        }
+        while let Some(s) = front.finish() {
+            cols.push(&a.assess(&s));
+        }
+        (cols, ev)
+    });
+    let (cols, ev) = out;
+    let d = PyDict::new(py);
+    d.set_item("verdicts", cols.into_dict(py)?)?;
+    let (events, steps) = ev.into_dicts(py)?;
+    d.set_item("events", events)?;
+    d.set_item("steps", steps)?;
+    Ok(d)
+}
+
+/// Gait events and step metrics collected from the front end.
+#[derive(Default)]
+struct Events {
+    events: Vec<poise::GaitEvent>,
+    steps: Vec<poise::StepMetrics>,
+}
+
+fn side_code(s: poise::Side) -> i8 {
+    i8::try_from(poise::side_index(s)).unwrap_or(-1)
+}
+
+impl Events {
+    fn take(&mut self, o: &poise::FrameOutput) {
+        self.events.extend(o.events.iter().copied());
+        self.steps.extend(o.step);
+    }
+
+    fn into_dicts(self, py: Python<'_>) -> Result<(Bound<'_, PyDict>, Bound<'_, PyDict>)> {
+        let mut s = Table::default();
+        let st = &self.steps;
+        s.put(
+            "side",
+            Col::Code(st.iter().map(|x| side_code(x.side)).collect()),
+        )
+        .f("t", st.iter().map(|x| x.t).collect())
+        .f("length", st.iter().map(|x| x.length).collect())
+        .f("width", st.iter().map(|x| x.width).collect())
+        .f("duration", st.iter().map(|x| x.duration).collect())
+        .f(
+            "double_support_share",
+            st.iter().map(|x| x.double_support_share).collect(),
+        );
+        Ok((events_of(py, &self.events)?, s.into_dict(py)?))
+    }
+}
+
+/// Gait events as columns: kind, side, detector as codes; t and detected_at (s).
+pub(crate) fn events_of<'py>(
+    py: Python<'py>,
+    ev: &[poise::GaitEvent],
+) -> Result<Bound<'py, PyDict>> {
+    let kind = |k: poise::EventKind| match k {
+        poise::EventKind::FootStrike => 0,
+        poise::EventKind::FootOff => 1,
+        poise::EventKind::HeelRise => 2,
+        #[allow(unreachable_patterns)]
+        _ => -1,
+    };
+    let det = |d: poise::Detector| match d {
+        poise::Detector::HeelToe => 0,
+        poise::Detector::Zeni => 1,
+        poise::Detector::Force => 2,
+        #[allow(unreachable_patterns)]
+        _ => -1,
+    };
+    let mut e = Table::default();
+    e.put("kind", Col::Code(ev.iter().map(|x| kind(x.kind)).collect()))
+        .put(
+            "side",
+            Col::Code(ev.iter().map(|x| side_code(x.side)).collect()),
+        )
+        .f("t", ev.iter().map(|x| x.t).collect())
+        .f("detected_at", ev.iter().map(|x| x.detected_at).collect())
+        .put(
+            "detector",
+            Col::Code(ev.iter().map(|x| det(x.detector)).collect()),
+        );
+    e.into_dict(py)
+}
+
+/// Registers the functions.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(assess, m)?)?;
+    m.add_function(wrap_pyfunction!(assess_markers, m)?)?;
+    Ok(())
+}
