@@ -20,4 +20,5 @@ pub mod import;
 pub mod mcap_io;
 pub mod plot;
 pub mod schema;
+pub mod synth;
 pub mod verdict;

@@ -6,7 +6,7 @@
 //! the core, which does not expose an outline (see the report to the lead).
 
 use poise::{Sample, Verdict, VerdictClass};
-use serde_json::{Value, json};
+use serde::Serialize;
 
 use crate::schema::Time;
 
@@ -61,44 +61,156 @@ pub fn class_rgb(c: VerdictClass) -> [f64; 3] {
     }
 }
 
-fn color(rgb: [f64; 3], a: f64) -> Value {
-    json!({"r": rgb[0], "g": rgb[1], "b": rgb[2], "a": a})
+#[derive(Serialize, Clone, Copy)]
+struct Rgba {
+    r: f64,
+    g: f64,
+    b: f64,
+    a: f64,
 }
 
-fn sphere(p: [f64; 3], d: f64, rgb: [f64; 3]) -> Option<Value> {
-    p.iter().all(|c| c.is_finite()).then(|| {
-        json!({
-            "pose": {"position": {"x": p[0], "y": p[1], "z": p[2]}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
-            "size": {"x": d, "y": d, "z": d},
-            "color": color(rgb, 1.0),
-        })
+#[derive(Serialize, Clone, Copy)]
+struct Xyz {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+#[derive(Serialize, Clone, Copy)]
+struct Quat {
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+}
+
+#[derive(Serialize, Clone, Copy)]
+struct Pose {
+    position: Xyz,
+    orientation: Quat,
+}
+
+#[derive(Serialize)]
+struct SpherePrim {
+    pose: Pose,
+    size: Xyz,
+    color: Rgba,
+}
+
+#[derive(Serialize)]
+struct LinePrim {
+    #[serde(rename = "type")]
+    kind: u8,
+    pose: Pose,
+    thickness: f64,
+    scale_invariant: bool,
+    points: Vec<Xyz>,
+    color: Rgba,
+    colors: [Rgba; 0],
+    indices: [u32; 0],
+}
+
+#[derive(Serialize)]
+struct KeyValue {
+    key: &'static str,
+    value: &'static str,
+}
+
+#[derive(Serialize)]
+struct Entity {
+    timestamp: Time,
+    frame_id: &'static str,
+    id: &'static str,
+    lifetime: Time,
+    frame_locked: bool,
+    metadata: [KeyValue; 1],
+    arrows: [u8; 0],
+    cubes: [u8; 0],
+    cylinders: [u8; 0],
+    triangles: [u8; 0],
+    texts: [u8; 0],
+    models: [u8; 0],
+    spheres: Vec<SpherePrim>,
+    lines: Vec<LinePrim>,
+}
+
+/// One `foxglove.SceneUpdate` message.
+#[derive(Serialize)]
+pub struct SceneUpdate {
+    deletions: [u8; 0],
+    entities: [Entity; 1],
+}
+
+const IDENTITY: Pose = Pose {
+    position: Xyz {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+    },
+    orientation: Quat {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+        w: 1.0,
+    },
+};
+
+fn rgba(rgb: [f64; 3], a: f64) -> Rgba {
+    Rgba {
+        r: rgb[0],
+        g: rgb[1],
+        b: rgb[2],
+        a,
+    }
+}
+
+fn sphere(p: [f64; 3], d: f64, rgb: [f64; 3]) -> Option<SpherePrim> {
+    p.iter().all(|c| c.is_finite()).then(|| SpherePrim {
+        pose: Pose {
+            position: Xyz {
+                x: p[0],
+                y: p[1],
+                z: p[2],
+            },
+            orientation: IDENTITY.orientation,
+        },
+        size: Xyz { x: d, y: d, z: d },
+        color: rgba(rgb, 1.0),
     })
 }
 
 /// The scene of one verdict.
 #[must_use]
-pub fn update(log_ns: u64, v: &Verdict, sample: Option<&Sample>) -> Value {
+pub fn update(log_ns: u64, v: &Verdict, sample: Option<&Sample>) -> SceneUpdate {
     let rgb = class_rgb(v.class);
     let ground = |p: [f64; 2]| [p[0], p[1], 0.0];
-    let mut spheres: Vec<Value> = Vec::new();
-    let mut lines: Vec<Value> = Vec::new();
+    let mut spheres = Vec::with_capacity(10);
+    let mut lines = Vec::new();
     if let Some(s) = sample {
         spheres.extend(sphere([s.com.x, s.com.y, s.com.z], 0.06, rgb));
         spheres.extend(sphere([s.com.x, s.com.y, 0.0], 0.03, rgb));
-        let feet: Vec<[f64; 3]> = s.feet.iter().map(|f| [f.cop.x, f.cop.y, 0.0]).collect();
+        let feet = s.feet.map(|f| [f.cop.x, f.cop.y, 0.0]);
         for p in &feet {
             spheres.extend(sphere(*p, 0.03, [0.2, 0.2, 0.2]));
         }
         if feet.iter().flatten().all(|c| c.is_finite()) {
-            let pts: Vec<Value> = feet
-                .iter()
-                .map(|p| json!({"x": p[0], "y": p[1], "z": 0.0}))
-                .collect();
-            lines.push(json!({
-                "type": 0, "pose": {"position": {"x": 0, "y": 0, "z": 0}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
-                "thickness": 0.01, "scale_invariant": false, "points": pts,
-                "color": color([0.2, 0.2, 0.2], 0.8), "colors": [], "indices": [],
-            }));
+            lines.push(LinePrim {
+                kind: 0,
+                pose: IDENTITY,
+                thickness: 0.01,
+                scale_invariant: false,
+                points: feet
+                    .iter()
+                    .map(|p| Xyz {
+                        x: p[0],
+                        y: p[1],
+                        z: 0.0,
+                    })
+                    .collect(),
+                color: rgba([0.2, 0.2, 0.2], 0.8),
+                colors: [],
+                indices: [],
+            });
         }
     }
     spheres.extend(sphere(ground(v.xcom), 0.05, [0.55, 0.1, 0.6]));
@@ -106,15 +218,26 @@ pub fn update(log_ns: u64, v: &Verdict, sample: Option<&Sample>) -> Value {
     spheres.extend(sphere(ground(v.cop), 0.03, [0.0, 0.0, 0.0]));
     spheres.extend(sphere(ground(v.saddle_point), 0.025, [1.0, 1.0, 1.0]));
     spheres.extend(sphere(ground(v.step_target), 0.04, [0.84, 0.15, 0.16]));
-    let ts = Time::from_nanos(log_ns);
-    json!({
-        "deletions": [],
-        "entities": [{
-            "timestamp": ts, "frame_id": "world", "id": "poise", "lifetime": {"sec": 0, "nsec": 0},
-            "frame_locked": false,
-            "metadata": [{"key": "class", "value": crate::verdict::class_name(v.class)}],
-            "arrows": [], "cubes": [], "cylinders": [], "triangles": [], "texts": [], "models": [],
-            "spheres": spheres, "lines": lines,
+    SceneUpdate {
+        deletions: [],
+        entities: [Entity {
+            timestamp: Time::from_nanos(log_ns),
+            frame_id: "world",
+            id: "poise",
+            lifetime: Time::default(),
+            frame_locked: false,
+            metadata: [KeyValue {
+                key: "class",
+                value: crate::verdict::class_name(v.class),
+            }],
+            arrows: [],
+            cubes: [],
+            cylinders: [],
+            triangles: [],
+            texts: [],
+            models: [],
+            spheres,
+            lines,
         }],
-    })
+    }
 }

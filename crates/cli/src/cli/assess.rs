@@ -34,8 +34,8 @@ pub struct AssessArgs {
     /// Foxglove scene updates per second of log time (0: none).
     #[arg(long, default_value_t = 30.0)]
     pub scene_hz: f64,
-    /// Chunk compression of the output MCAP.
-    #[arg(long, value_enum, default_value_t = Compression::Zstd)]
+    /// Chunk compression of the output MCAP (lz4: fast; zstd: about half the size).
+    #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
     /// No progress bar and no summary table.
     #[arg(short, long)]

@@ -1,8 +1,439 @@
-//! Plots.
-/// Plot.
+//! `poise plot VERDICTS.mcap -o FIG.png|.svg`: three panels drawn from the verdicts —
+//! CoM and XCoM over the feet's extrapolated CoPs in the ground plane; XCoM and CoM
+//! margins over time on a band coloured by class; ZMP and measured-CoP margins to the
+//! support polygon over time. Nothing is computed here: every value is a verdict field.
+//!
+//! SVG text is left to the viewer; PNG text is rasterised with `ab_glyph` from a system
+//! TrueType font (DejaVu Sans or Liberation Sans), drawn without text if none is found.
+
+pub mod text;
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use mcap::records::{Channel, MessageHeader, SchemaHeader};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::mcap_io::{SkippedChunk, Visitor, read_mcap};
+use crate::verdict::VerdictMsg;
+use text::Label;
+
+/// The verdict fields a figure needs, one per sample.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Log time, s.
+    pub t: Vec<f64>,
+    /// Class index (into [`crate::verdict::CLASSES`]).
+    pub class: Vec<usize>,
+    /// CoM (x, y), m.
+    pub com: Vec<(f64, f64)>,
+    /// XCoM (x, y), m.
+    pub xcom: Vec<(f64, f64)>,
+    /// Left and right extrapolated CoPs, m.
+    pub feet: Vec<(f64, f64)>,
+    /// XCoM margin, m.
+    pub xcom_margin: Vec<f64>,
+    /// CoM margin, m.
+    pub com_margin: Vec<f64>,
+    /// ZMP margin, m.
+    pub zmp_margin: Vec<f64>,
+    /// Measured-CoP margin, m.
+    pub cop_margin: Vec<f64>,
+}
+
+#[derive(Default)]
+struct Collect {
+    schemas: std::collections::HashMap<u16, String>,
+    verdict_channels: std::collections::HashSet<u16>,
+    s: Series,
+}
+
+fn nan(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
+}
+
+impl Visitor for Collect {
+    fn schema(&mut self, h: &SchemaHeader, _: &[u8]) {
+        self.schemas.insert(h.id, h.name.clone());
+    }
+    fn channel(&mut self, c: &Channel) {
+        if self
+            .schemas
+            .get(&c.schema_id)
+            .is_some_and(|s| s == crate::schema::VERDICT)
+        {
+            self.verdict_channels.insert(c.id);
+        }
+    }
+    fn message(&mut self, h: &MessageHeader, data: &[u8]) -> anyhow::Result<()> {
+        if !self.verdict_channels.contains(&h.channel_id) {
+            return Ok(());
+        }
+        let Ok(v) = serde_json::from_slice::<VerdictMsg<'_>>(data) else {
+            return Ok(());
+        };
+        let s = &mut self.s;
+        s.t.push(h.log_time as f64 * 1e-9);
+        s.class.push(
+            crate::verdict::CLASSES
+                .iter()
+                .position(|c| crate::verdict::class_name(*c) == v.class)
+                .unwrap_or(4),
+        );
+        s.com.push((nan(v.com[0]), nan(v.com[1])));
+        s.xcom.push((nan(v.xcom[0]), nan(v.xcom[1])));
+        for f in v.feet_cop {
+            s.feet.push((nan(f[0]), nan(f[1])));
+        }
+        s.xcom_margin.push(nan(v.xcom_margin));
+        s.com_margin.push(nan(v.com_margin));
+        s.zmp_margin.push(nan(v.zmp_margin));
+        s.cop_margin.push(nan(v.cop_margin));
+        Ok(())
+    }
+    fn chunk_skipped(&mut self, _: &SkippedChunk) {}
+}
+
+/// Reads the verdicts of a log.
 ///
 /// # Errors
-/// Not yet.
-pub fn plot_file(_i: &std::path::Path, _o: &std::path::Path) -> anyhow::Result<()> {
-    anyhow::bail!("not yet")
+/// When the file cannot be read or holds no `poise.Verdict` messages.
+pub fn read_series(path: &Path) -> anyhow::Result<Series> {
+    let f = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut c = Collect::default();
+    read_mcap(f, &mut c)?;
+    if c.s.t.is_empty() {
+        bail!(
+            "{}: no poise.Verdict messages (plot the output of `poise assess -o`)",
+            path.display()
+        );
+    }
+    Ok(c.s)
+}
+
+/// Figure size, pixels.
+pub const SIZE: (u32, u32) = (1400, 1000);
+
+/// Draws `input`'s verdicts into `output` (.png or .svg).
+///
+/// # Errors
+/// When reading or drawing fails, or the extension is neither png nor svg.
+pub fn plot_file(input: &Path, output: &Path) -> anyhow::Result<()> {
+    let s = read_series(input)?;
+    let title = input
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("verdicts")
+        .to_owned();
+    let ext = output
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let (guard, mut w) = crate::mcap_io::AtomicFile::create(output)?;
+    match ext.as_str() {
+        "svg" => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+                let labels =
+                    draw(&root, &s, &title).map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+                for l in &labels {
+                    let style = ("sans-serif", l.size).into_font().color(&BLACK);
+                    root.draw_text(&l.text, &style, (l.x, l.y))
+                        .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+                }
+                root.present()
+                    .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+            }
+            std::io::Write::write_all(&mut w, svg.as_bytes())?;
+        }
+        "png" => {
+            let mut buf = vec![255u8; (SIZE.0 * SIZE.1 * 3) as usize];
+            let labels = {
+                let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+                let labels =
+                    draw(&root, &s, &title).map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+                root.present()
+                    .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+                labels
+            };
+            text::overlay(&mut buf, SIZE, &labels);
+            image::codecs::png::PngEncoder::new(&mut w)
+                .write_image(&buf, SIZE.0, SIZE.1, image::ColorType::Rgb8)
+                .context("encoding the PNG")?;
+        }
+        _ => bail!("{}: the figure must be .png or .svg", output.display()),
+    }
+    guard.commit(w)
+}
+
+use image::ImageEncoder as _;
+
+type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
+
+fn class_color(i: usize) -> RGBColor {
+    let c = crate::assess::scene::class_rgb(crate::verdict::CLASSES[i.min(4)]);
+    RGBColor(
+        (c[0] * 255.0) as u8,
+        (c[1] * 255.0) as u8,
+        (c[2] * 255.0) as u8,
+    )
+}
+
+fn range(vals: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let p = ((hi - lo) * pad).max(1e-3);
+    (lo - p, hi + p)
+}
+
+/// Draws the panels (no text: plotters is built without a font engine); returns the
+/// labels to put on top.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    s: &Series,
+    title: &str,
+) -> Res<Vec<Label>>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let mut labels = vec![Label::new(
+        40,
+        12,
+        26.0,
+        format!("poise verdicts: {title} ({} samples)", s.t.len()),
+    )];
+    let body = root.margin(50, 10, 10, 10);
+    let (left, right) = body.split_horizontally(SIZE.0 / 2 - 20);
+    let (top, bottom) = right.split_vertically((SIZE.1 - 60) / 2);
+    labels.extend(ground_panel(&left.margin(30, 60, 70, 20), s)?);
+    labels.extend(margin_panel(&top.margin(30, 60, 80, 20), s)?);
+    labels.extend(zmp_panel(&bottom.margin(30, 60, 80, 20), s)?);
+    Ok(labels)
+}
+
+fn ticks<DB: DrawingBackend, X: Copy>(
+    chart: &ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    _unit: X,
+) -> Vec<Label> {
+    let mut out = Vec::new();
+    for k in 0..=5 {
+        let x = x0 + (x1 - x0) * f64::from(k) / 5.0;
+        let (px, py) = chart.backend_coord(&(x, y0));
+        out.push(Label::new(px - 18, py + 8, 15.0, format!("{x:.2}")));
+        let y = y0 + (y1 - y0) * f64::from(k) / 5.0;
+        let (px, py) = chart.backend_coord(&(x0, y));
+        out.push(Label::new(px - 58, py - 8, 15.0, format!("{y:+.3}")));
+    }
+    out
+}
+
+fn ground_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
+where
+    DB::ErrorType: 'static,
+{
+    let xs = s.com.iter().chain(&s.xcom).chain(&s.feet).map(|p| p.0);
+    let ys = s.com.iter().chain(&s.xcom).chain(&s.feet).map(|p| p.1);
+    let (xr, yr) = (range(xs, 0.05), range(ys, 0.05));
+    // Equal scales on both axes: widen the narrower range.
+    let (w, h) = area.dim_in_pixel();
+    let per_px = ((xr.1 - xr.0) / f64::from(w)).max((yr.1 - yr.0) / f64::from(h));
+    let cx = (xr.0 + xr.1) / 2.0;
+    let cy = (yr.0 + yr.1) / 2.0;
+    let xr = (
+        cx - per_px * f64::from(w) / 2.0,
+        cx + per_px * f64::from(w) / 2.0,
+    );
+    let yr = (
+        cy - per_px * f64::from(h) / 2.0,
+        cy + per_px * f64::from(h) / 2.0,
+    );
+    let mut chart = ChartBuilder::on(area).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .y_labels(6)
+        .disable_x_axis()
+        .disable_y_axis()
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    chart.draw_series(
+        s.feet
+            .iter()
+            .filter(|p| p.0.is_finite())
+            .map(|p| Circle::new(*p, 2, RGBColor(120, 120, 120).filled())),
+    )?;
+    let path = |pts: &[(f64, f64)]| {
+        pts.iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect::<Vec<_>>()
+    };
+    chart.draw_series(LineSeries::new(
+        path(&s.com),
+        RGBColor(20, 20, 20).stroke_width(2),
+    ))?;
+    chart.draw_series(LineSeries::new(
+        path(&s.xcom),
+        RGBColor(140, 25, 150).stroke_width(2),
+    ))?;
+    let mut labels = ticks(&chart, xr, yr, ());
+    let (px, py) = chart.backend_coord(&(xr.0, yr.1));
+    labels.push(Label::new(
+        px,
+        py - 28,
+        19.0,
+        "Ground plane (m): CoM (black), XCoM (purple), foot CoPs (grey)".into(),
+    ));
+    let (px, py) = chart.backend_coord(&(xr.1, yr.0));
+    labels.push(Label::new(px - 160, py + 30, 16.0, "x forward (m)".into()));
+    Ok(labels)
+}
+
+fn class_band<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    s: &Series,
+    y: (f64, f64),
+) -> Res<()>
+where
+    DB::ErrorType: 'static,
+{
+    let n = s.t.len();
+    chart.draw_series((0..n.saturating_sub(1)).map(|i| {
+        Rectangle::new(
+            [(s.t[i], y.0), (s.t[i + 1], y.1)],
+            class_color(s.class[i]).mix(0.25).filled(),
+        )
+    }))?;
+    Ok(())
+}
+
+fn margin_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
+where
+    DB::ErrorType: 'static,
+{
+    let tr = range(s.t.iter().copied(), 0.0);
+    let yr = range(s.xcom_margin.iter().chain(&s.com_margin).copied(), 0.1);
+    let mut chart = ChartBuilder::on(area).build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)?;
+    chart
+        .configure_mesh()
+        .disable_x_axis()
+        .disable_y_axis()
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    class_band(&mut chart, s, yr)?;
+    chart.draw_series(LineSeries::new([(tr.0, 0.0), (tr.1, 0.0)], BLACK.mix(0.6)))?;
+    let line = |v: &[f64]| {
+        s.t.iter()
+            .copied()
+            .zip(v.iter().copied())
+            .filter(|p| p.1.is_finite())
+            .collect::<Vec<_>>()
+    };
+    chart.draw_series(LineSeries::new(
+        line(&s.com_margin),
+        RGBColor(20, 20, 20).stroke_width(1),
+    ))?;
+    chart.draw_series(LineSeries::new(
+        line(&s.xcom_margin),
+        RGBColor(140, 25, 150).stroke_width(2),
+    ))?;
+    let mut labels = ticks(&chart, tr, yr, ());
+    let (px, py) = chart.backend_coord(&(tr.0, yr.1));
+    labels.push(Label::new(
+        px,
+        py - 28,
+        19.0,
+        "BoS margin (m, + inside): XCoM (purple), CoM (black)".into(),
+    ));
+    labels.push(Label::new(
+        px,
+        py - 8,
+        14.0,
+        "band: stable green, marginal orange, step-required blue, unrecoverable red, invalid grey"
+            .into(),
+    ));
+    Ok(labels)
+}
+
+fn zmp_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
+where
+    DB::ErrorType: 'static,
+{
+    let tr = range(s.t.iter().copied(), 0.0);
+    let yr = range(s.zmp_margin.iter().chain(&s.cop_margin).copied(), 0.1);
+    let mut chart = ChartBuilder::on(area).build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)?;
+    chart
+        .configure_mesh()
+        .disable_x_axis()
+        .disable_y_axis()
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    class_band(&mut chart, s, yr)?;
+    chart.draw_series(LineSeries::new([(tr.0, 0.0), (tr.1, 0.0)], BLACK.mix(0.6)))?;
+    let line = |v: &[f64]| {
+        s.t.iter()
+            .copied()
+            .zip(v.iter().copied())
+            .filter(|p| p.1.is_finite())
+            .collect::<Vec<_>>()
+    };
+    chart.draw_series(LineSeries::new(
+        line(&s.zmp_margin),
+        RGBColor(240, 115, 0).stroke_width(1),
+    ))?;
+    chart.draw_series(LineSeries::new(
+        line(&s.cop_margin),
+        RGBColor(0, 0, 0).stroke_width(2),
+    ))?;
+    let mut labels = ticks(&chart, tr, yr, ());
+    let (px, py) = chart.backend_coord(&(tr.0, yr.1));
+    labels.push(Label::new(
+        px,
+        py - 28,
+        19.0,
+        "Support-polygon margin (m, + inside): measured CoP (black), ZMP (orange)".into(),
+    ));
+    if !s
+        .zmp_margin
+        .iter()
+        .chain(&s.cop_margin)
+        .any(|v| v.is_finite())
+    {
+        let (cx, cy) = chart.backend_coord(&((tr.0 + tr.1) / 2.0, (yr.0 + yr.1) / 2.0));
+        labels.push(Label::new(
+            cx - 230,
+            cy - 30,
+            17.0,
+            "no ZMP / CoP margin in these verdicts".into(),
+        ));
+        labels.push(Label::new(
+            cx - 230,
+            cy - 8,
+            14.0,
+            "(the core reported none: no acceleration, plates or support polygon)".into(),
+        ));
+    }
+    let (px, py) = chart.backend_coord(&(tr.1, yr.0));
+    labels.push(Label::new(px - 110, py + 30, 16.0, "log time (s)".into()));
+    Ok(labels)
 }
