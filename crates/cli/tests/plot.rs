@@ -9,7 +9,13 @@ fn plots_png_and_svg_from_verdicts() {
     let dir = tmp("plot");
     let v = dir.join("v.mcap");
     let ex = repo().join("examples/treadmill_events.mcap");
-    let o = run(&["assess", ex.to_str().unwrap(), "-o", v.to_str().unwrap(), "-q"]);
+    let o = run(&[
+        "assess",
+        ex.to_str().unwrap(),
+        "-o",
+        v.to_str().unwrap(),
+        "-q",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     for ext in ["png", "svg"] {
         let fig = dir.join(format!("fig.{ext}"));
@@ -25,9 +31,18 @@ fn plots_png_and_svg_from_verdicts() {
         }
     }
     // A log without verdicts is refused with a message.
-    let o = run(&["plot", ex.to_str().unwrap(), "-o", dir.join("x.png").to_str().unwrap()]);
+    let o = run(&[
+        "plot",
+        ex.to_str().unwrap(),
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("no poise.Verdict messages"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no poise.Verdict messages"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!dir.join("x.png").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
