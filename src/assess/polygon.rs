@@ -21,6 +21,9 @@ pub(super) struct Support(Hull);
 impl Support {
     /// The polygon of the loaded feet, `None` when it spans no area.
     pub(super) fn of(s: &Sample, subject: &Subject) -> Option<Self> {
+        if !Hull::AVAILABLE {
+            return None;
+        }
         let mut pts = [Vector2::zeros(); 10];
         let mut n = 0;
         let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
@@ -78,6 +81,9 @@ fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
 struct Hull;
 
 impl Hull {
+    /// `false` while this stand-in is in place: skip building the points.
+    const AVAILABLE: bool = false;
+
     fn new(points: &[Vector2<f64>]) -> Option<Self> {
         let _ = (points, MAX_VERTICES);
         None
