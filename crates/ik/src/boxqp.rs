@@ -53,6 +53,8 @@ pub(crate) fn cholesky_solve<const N: usize>(
     b: &[f64; N],
 ) -> Option<([f64; N], f64)> {
     let mut min_pivot = f64::INFINITY;
+    // Reciprocals of the diagonal: one division per column instead of one per entry.
+    let mut inv = [0.0f64; N];
     for j in 0..N {
         let (done, rest) = l.split_at_mut(j + 1);
         let lj = done.last_mut()?;
@@ -63,20 +65,22 @@ pub(crate) fn cholesky_solve<const N: usize>(
         min_pivot = min_pivot.min(d);
         let ljj = crate::math::sqrt(d);
         lj[j] = ljj;
+        let r = 1.0 / ljj;
+        inv[j] = r;
         for li in rest.iter_mut() {
-            li[j] = (li[j] - dot(&li[..j], &lj[..j])) / ljj;
+            li[j] = (li[j] - dot(&li[..j], &lj[..j])) * r;
         }
     }
     let mut y = [0.0f64; N];
     for (i, li) in l.iter().enumerate() {
-        y[i] = (b[i] - dot(&li[..i], &y[..i])) / li[i];
+        y[i] = (b[i] - dot(&li[..i], &y[..i])) * inv[i];
     }
     for i in (0..N).rev() {
         let mut s = y[i];
         for (k, lk) in l.iter().enumerate().skip(i + 1) {
             s -= lk[i] * y[k];
         }
-        y[i] = s / l[i][i];
+        y[i] = s * inv[i];
     }
     Some((y, min_pivot))
 }

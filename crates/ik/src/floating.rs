@@ -78,7 +78,7 @@ pub struct FloatingState {
 }
 
 /// The frames of one configuration that FK and the Jacobian need, in the world.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Kinematics {
     /// CoG (pelvis) frame, T(0→CoG).
     pub cog: Pose,

@@ -52,6 +52,7 @@ pub mod segments;
 pub mod settings;
 pub mod solve;
 mod standing;
+pub mod status;
 pub mod urdf;
 
 pub use analytic::{Analytic, SagittalAngles, frontal_ik, leg_ik, sagittal_ik};
@@ -72,5 +73,6 @@ pub use limits::{JointLimit, JointLimits, LegLimits};
 pub use pose::{Axis, Pose, rotation_zyx};
 pub use segments::Segments;
 pub use settings::IkSettings;
-pub use solve::{IkSolver, StepFlags, StepReport, StepStatus, TaskReference};
+pub use solve::{IkSolver, TaskReference};
+pub use status::{StepFlags, StepReport, StepStatus};
 pub use urdf::{UrdfOptions, write_urdf};

@@ -41,6 +41,9 @@ pub(crate) fn sqrt(x: f64) -> f64 {
 #[inline]
 pub(crate) fn wrap_angle(x: f64) -> f64 {
     use core::f64::consts::PI;
+    if x > -PI && x <= PI {
+        return x; // the common case, without a division
+    }
     let y = libm::remainder(x, 2.0 * PI);
     if y <= -PI { y + 2.0 * PI } else { y }
 }
