@@ -55,8 +55,13 @@ pub mod winter {
     pub const ANKLE_HEIGHT: f64 = 0.039;
     /// Foot length, × H.
     pub const FOOT_LENGTH: f64 = 0.152;
-    /// Hip width, × H.
+    /// Hip width (bi-trochanteric breadth), × H. About twice the hip-joint-centre
+    /// separation, so not used for l1 (see [`HJC_SEPARATION`]).
     pub const HIP_WIDTH: f64 = 0.191;
+    /// Hip-joint-centre separation, × H: poise's Newington–Gage HJCs on the Schreiber &
+    /// Moissenet (2019) recordings give 0.150–0.173 m for H = 1.655–1.78 m, ≈ 0.092 H
+    /// (`tests/real_data.rs`). Not a Winter value: Winter gives no HJC separation.
+    pub const HJC_SEPARATION: f64 = 0.092;
     /// Shoulder (glenohumeral) height, × H.
     pub const SHOULDER_HEIGHT: f64 = 0.818;
     /// Whole-body centre of mass height standing, × H (≈ 55 % of height, Winter 2009 ch. 4).
@@ -65,8 +70,8 @@ pub mod winter {
 
 impl Segments {
     /// Defaults for a body height `height` (m) from [`winter`]: thigh = (0.530 − 0.285) H,
-    /// shank = (0.285 − 0.039) H, ankle height 0.039 H, l1 = ½ · 0.191 H (half the hip
-    /// width: an upper estimate of the hip-joint separation — pass measured values when
+    /// shank = (0.285 − 0.039) H, ankle height 0.039 H, l1 = ½ · 0.092 H (half the
+    /// hip-joint-centre separation, [`winter::HJC_SEPARATION`] — pass measured values when
     /// known, e.g. from [`crate::hip_joint_centres`]), l2 = (0.55 − 0.530) H (CoG frame at
     /// the whole-body CoM height), foot length 0.152 H split ¼ behind / ¾ in front of
     /// the ankle (heel = 0.25, l7 = 0.75 of the foot length: the MTP joint lies near the
@@ -78,7 +83,7 @@ impl Segments {
         use winter::*;
         let foot = FOOT_LENGTH * height;
         Ok(Self {
-            l1: 0.5 * HIP_WIDTH * height,
+            l1: 0.5 * HJC_SEPARATION * height,
             l2: (COM_HEIGHT - HIP_HEIGHT) * height,
             l3: 0.0,
             l4: (HIP_HEIGHT - KNEE_HEIGHT) * height,
@@ -120,7 +125,7 @@ impl Default for Segments {
         let h = 1.75;
         let foot = winter::FOOT_LENGTH * h;
         Self {
-            l1: 0.5 * winter::HIP_WIDTH * h,
+            l1: 0.5 * winter::HJC_SEPARATION * h,
             l2: (winter::COM_HEIGHT - winter::HIP_HEIGHT) * h,
             l3: 0.0,
             l4: (winter::HIP_HEIGHT - winter::KNEE_HEIGHT) * h,
