@@ -107,14 +107,14 @@ pub fn zyx_from_rotation(r: &Matrix3<f64>) -> Zyx {
     }
 }
 
-/// Skew-symmetric matrix [v]ₓ, thesis eq. 8.9.
+/// Skew-symmetric matrix \[v\]ₓ, thesis eq. 8.9.
 #[must_use]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
 /// The rotation that turns segment direction `a` onto segment direction `b`, thesis
-/// eq. 8.5–8.9: R = I + [v]ₓ + [v]ₓ² (1 − c)/s², v = a × b, s = ‖v‖, c = a·b, with a, b
+/// eq. 8.5–8.9: R = I + \[v\]ₓ + \[v\]ₓ² (1 − c)/s², v = a × b, s = ‖v‖, c = a·b, with a, b
 /// normalised first. (1 − c)/s² is evaluated as 1/(1 + c), algebraically the same since
 /// s² = 1 − c², and finite at s → 0. Parallel vectors give I; antiparallel vectors have no
 /// unique answer and give a rotation by π about an axis ⟂ a (the one closest to the

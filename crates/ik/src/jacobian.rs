@@ -41,7 +41,7 @@ pub mod task {
 }
 
 /// |cos pitch| below which a frame counts as at the ZYX gimbal lock; the rate map is
-/// clamped there (see [`zyx_rate_matrix`]).
+/// clamped there (see [`crate::angles::zyx_rate_matrix`]).
 pub const GIMBAL_MIN_COS: f64 = 1e-6;
 
 fn put_angles(x: &mut TaskVector, row: usize, p: &Pose) -> bool {
