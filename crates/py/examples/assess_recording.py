@@ -77,13 +77,14 @@ def main() -> int:
 
     ax2.plot(t, v["mos_ml"][:, 0], label="MoS ML left (Hof 2007)")
     ax2.plot(t, v["mos_ml"][:, 1], label="MoS ML right")
-    for k, side, te in zip(ev["kind"], ev["side"], ev["t"]):
+    styles = {"heel_toe": "--", "force": ":", "zeni": "-."}
+    for k, side, te, det in zip(ev["kind"], ev["side"], ev["t"], ev["detector"]):
         if k == "foot_strike":
-            ax2.axvline(te, color="tab:blue" if side == "left" else "tab:red", ls="--", lw=0.8)
+            ax2.axvline(te, color="tab:blue" if side == "left" else "tab:red", ls=styles.get(det, "-"), lw=0.8)
     ax2.set_xlabel("time (s)")
     ax2.set_ylabel("MoS (m)")
     ax2.legend(fontsize=8)
-    ax2.set_title("Mediolateral margin of stability; dashed = detected foot strikes (blue left, red right)")
+    ax2.set_title("Mediolateral margin of stability; foot strikes: -- heel/toe, : force plate (blue left, red right)")
 
     fig.tight_layout()
     fig.savefig(out, dpi=110)

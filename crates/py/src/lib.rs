@@ -20,6 +20,7 @@ mod io;
 mod saddle;
 mod settings;
 mod verdicts;
+mod zmp;
 
 use pyo3::prelude::*;
 
@@ -65,5 +66,6 @@ fn _poise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     io::register(m)?;
     fpe::register(m)?;
     ik::register(m)?;
+    zmp::register(m)?;
     Ok(())
 }

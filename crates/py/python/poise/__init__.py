@@ -34,8 +34,14 @@ from poise._poise import (
     fpe_planar,
     gait_trajectory,
     leg_heights,
+    lqr_closed_form,
+    polygon_margin,
+    preview_gains,
+    preview_simulate,
     saddle_evaluate,
     saddle_frame,
+    straight_walk_plan,
+    zmp_reference,
 )
 
 _NAMES = _poise.code_names()
@@ -259,10 +265,16 @@ __all__ = [
     "ik_track",
     "import_c3d",
     "leg_heights",
+    "lqr_closed_form",
+    "polygon_margin",
+    "preview_gains",
+    "preview_simulate",
     "read_mcap",
     "saddle_evaluate",
     "saddle_frame",
     "step_advice",
+    "straight_walk_plan",
     "to_dataframe",
     "write_mcap",
+    "zmp_reference",
 ]

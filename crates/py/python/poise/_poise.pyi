@@ -103,3 +103,25 @@ def floating_forward(theta: ArrayLike, *, support: str = ..., anchor: Optional[A
 def ik_track(theta0: ArrayLike, x_ref: ArrayLike, *, xdot_ref: Optional[ArrayLike] = ..., dt: float = ...,
              support: str = ..., anchor: Optional[ArrayLike] = ..., height: float = ...,
              settings: Optional[Mapping[str, Any]] = ...) -> Columns: ...
+
+def straight_walk_plan(n_steps: int, step_length: float, step_width: float, *, first: str = ...) -> Dict[str, np.ndarray]:
+    """Footsteps (K, 3) [x m, y m, yaw rad] and sides (K,) (0 left, 1 right) of a straight walk."""
+
+def zmp_reference(steps: ArrayLike, sides: ArrayLike, t: ArrayLike, *, timing: Optional[Mapping[str, float]] = ...,
+                  zmp_offset: tuple = ...) -> np.ndarray:
+    """ZMP reference (N, 2) m of a footstep plan at times t (s); timing: single_support,
+    double_support, initial_stand, final_stand (s)."""
+
+def preview_gains(*, preview: int = ..., settings: Optional[Mapping[str, Any]] = ...) -> Dict[str, Any]:
+    """Kajita preview gains: gi, gx (3,), gp (preview,), iterations (Riccati)."""
+
+def preview_simulate(zmp_ref: ArrayLike, *, com0: Optional[tuple] = ..., settings: Optional[Mapping[str, Any]] = ...) -> Columns:
+    """Preview control (1.6 s of preview at 5 ms) over zmp_ref (N, 2) m: com, com_velocity,
+    com_acceleration, zmp, jerk (N, 2)."""
+
+def lqr_closed_form(steps: ArrayLike, sides: ArrayLike, t: ArrayLike, *, x0: Optional[tuple] = ...,
+                    timing: Optional[Mapping[str, float]] = ..., settings: Optional[Mapping[str, Any]] = ...) -> Columns:
+    """Tedrake closed-form LQR CoM for a footstep plan: com, com_velocity, com_acceleration, zmp (N, 2)."""
+
+def polygon_margin(vertices: ArrayLike, points: ArrayLike) -> np.ndarray:
+    """Signed distance (m, + inside) of points (N, 2) to the convex hull of vertices (K <= 64, 2)."""
