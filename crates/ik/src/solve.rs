@@ -152,9 +152,13 @@ impl IkSolver {
         let e = task_error(&reference.x, &x);
         let s = &self.settings;
         let mut v = reference.xdot;
+        // A non-finite error (NaN geometry) must not poison the integral for good.
+        let integrate = e.iter().all(|v| v.is_finite());
         for r in 0..TASKS {
             let lim = s.integral_limit;
-            self.integral[r] = (self.integral[r] + e[r] * dt).clamp(-lim, lim);
+            if integrate {
+                self.integral[r] = (self.integral[r] + e[r] * dt).clamp(-lim, lim);
+            }
             v[r] += s.gain_p[r] * e[r] + s.gain_i[r] * self.integral[r];
         }
         // H = Jᵀ W J + λ² I and g = Jᵀ W v as a sum of weighted row outer products over each
@@ -258,6 +262,20 @@ impl IkSolver {
             };
         }
         let (n, error, gimbal, outside) = self.normal_equations(biped, state, reference, dt);
+        if !error.iter().all(|v| v.is_finite()) {
+            // Unusable model (e.g. NaN segment lengths): report it, do not move.
+            return StepReport {
+                status: StepStatus::InvalidInput,
+                flags: StepFlags {
+                    outside_limits: outside,
+                    gimbal_lock: gimbal,
+                    ..StepFlags::default()
+                },
+                error,
+                theta_dot: JointVector::zeros(),
+                qp: zero_qp,
+            };
+        }
         let mut theta_dot = JointVector::zeros();
         let qp = solve(&n, self.settings.max_qp_iterations, &mut theta_dot);
         let mut flags = StepFlags {
