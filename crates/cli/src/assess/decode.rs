@@ -75,7 +75,7 @@ pub fn classify(
         schema::ROS_JOINT_STATE => ChannelKind::Unsupported(
             "joint-space input (sensor_msgs/msg/JointState) needs poise-ik forward kinematics, which the facade does not offer yet".into(),
         ),
-        schema::VERDICT | schema::SCENE_UPDATE | "poise.Table" => ChannelKind::Passive,
+        schema::VERDICT | schema::SCENE_UPDATE | "poise.Table" | "poise.WalkSample" => ChannelKind::Passive,
         s if s.starts_with("foxglove.") => ChannelKind::Passive,
         _ => ChannelKind::Unsupported(format!(
             "schema `{schema_name}` (schema encoding `{schema_encoding}`, message encoding `{message_encoding}`) is not one poise reads"

@@ -36,6 +36,8 @@ pub struct Report {
     pub had_samples: bool,
     /// The marker set could not be read: why.
     pub setup_error: Option<String>,
+    /// Topic of each channel.
+    pub topics: std::collections::HashMap<u16, String>,
 }
 
 /// Assesses an MCAP stream into `outputs` (which the caller finishes or drops).
@@ -69,6 +71,11 @@ pub fn assess_stream<R: Read>(
     unsupported.sort();
     let had_samples = run.channels.values().any(|c| c.kind.is_sample());
     let setup_error = run.engine.setup_error.clone();
+    let topics = run
+        .channels
+        .iter()
+        .map(|(id, c)| (*id, format!("{} ({})", c.topic, c.schema)))
+        .collect();
     Ok((
         Report {
             summary,
@@ -77,6 +84,7 @@ pub fn assess_stream<R: Read>(
             unsupported,
             had_samples,
             setup_error,
+            topics,
         },
         run.sink,
     ))

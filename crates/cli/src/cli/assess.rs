@@ -181,7 +181,7 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<u8> {
     // input was damaged, so nothing that could be assessed is lost.
     outputs.finish()?;
     if !args.quiet {
-        let topics = |_: u16| String::new();
+        let topics = |id: u16| report.topics.get(&id).cloned().unwrap_or_default();
         eprint!("{}", report.summary.table(&topics, &report.end));
     }
     for (topic, why) in &report.unsupported {

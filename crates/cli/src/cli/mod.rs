@@ -8,7 +8,7 @@ use std::path::Path;
 use anyhow::bail;
 
 pub use assess::{AssessArgs, assess, engine_settings, preset};
-pub use generate::{GenerateArgs, generate};
+pub use generate::{GenerateArgs, PREVIEW, WALK_SCHEMA, generate};
 
 use crate::mcap_io::Compression;
 
