@@ -60,7 +60,7 @@ fn tick_matches_the_assessor_sample_for_sample_at_1khz() {
         *classes.entry(format!("{:?}", want.class)).or_default() += 1;
     }
     println!(
-        "host twin: {} samples at 1 kHz from {} at {} Hz-native samples, {stepped} preview steps; verdicts identical",
+        "host twin: {} samples at 1 kHz from {} ({} samples at 100 Hz), {stepped} preview steps; verdicts identical",
         r.samples.len(),
         support::RECORDING,
         r.native
