@@ -94,6 +94,7 @@ pub fn zyx_branches(r: &Matrix3<f64>) -> ZyxBranches {
 /// cos ψ1 > 0, so Algorithm 1's divisions by cos ψ1 do not change the atan2 results and
 /// are skipped.
 #[must_use]
+#[inline]
 pub fn zyx_from_rotation(r: &Matrix3<f64>) -> Zyx {
     let r31 = r[(2, 0)];
     if r31.abs() < 1.0 - GIMBAL_TOLERANCE {
@@ -147,6 +148,7 @@ pub fn rotation_between(a: &Vector3<f64>, b: &Vector3<f64>) -> Result<Matrix3<f6
 /// sin pitch = −R₃₁, cos pitch = √(R₁₁² + R₂₁²), cos/sin yaw = R₁₁/cos pitch, R₂₁/cos pitch
 /// (at the lock yaw = 0, as in Algorithm 1, and cos pitch is clamped to `min_cos`).
 #[must_use]
+#[inline]
 pub fn zyx_rate_matrix_from_rotation(r: &Matrix3<f64>, min_cos: f64) -> Matrix3<f64> {
     let sp = -r[(2, 0)];
     let cp_true = math::sqrt(r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]);

@@ -20,6 +20,7 @@ pub enum Side {
 impl Side {
     /// The other side.
     #[must_use]
+    #[inline]
     pub fn other(self) -> Self {
         match self {
             Self::Left => Self::Right,
@@ -29,6 +30,7 @@ impl Side {
 
     /// +1 for left, −1 for right (the sign of the lateral hip offset).
     #[must_use]
+    #[inline]
     pub fn sign(self) -> f64 {
         match self {
             Self::Left => 1.0,
@@ -105,6 +107,7 @@ pub struct LegJoints {
 impl LegJoints {
     /// As an array in chain order: hip yaw, roll, pitch, knee, ankle pitch, roll, toe.
     #[must_use]
+    #[inline]
     pub fn to_array(&self) -> [f64; 7] {
         [
             self.hip_yaw,
@@ -119,6 +122,7 @@ impl LegJoints {
 
     /// From an array in chain order (see [`Self::to_array`]).
     #[must_use]
+    #[inline]
     pub fn from_array(a: [f64; 7]) -> Self {
         let [
             hip_yaw,
@@ -216,6 +220,7 @@ impl Biped {
     /// Fixed offset of joint `k` (0…5, chain order) in the frame of the previous joint
     /// (the pelvis for k = 0), m. All joint frames are parallel to the pelvis at zero angles.
     #[must_use]
+    #[inline]
     pub fn joint_offset(&self, side: Side, k: usize) -> Vector3<f64> {
         let s = &self.segments;
         match k {
@@ -230,12 +235,14 @@ impl Biped {
 
     /// Meta (sole point) in the ankle-roll frame, m.
     #[must_use]
+    #[inline]
     pub fn meta_offset(&self) -> Vector3<f64> {
         Vector3::new(0.0, 0.0, -self.segments.l8)
     }
 
     /// A support point in the meta frame, m.
     #[must_use]
+    #[inline]
     pub fn support_offset(&self, point: SupportPoint) -> Vector3<f64> {
         match point {
             SupportPoint::Heel => Vector3::new(-self.segments.heel, 0.0, 0.0),
@@ -246,6 +253,7 @@ impl Biped {
     /// The six joint frames and the meta of one leg in the pelvis frame (the part of
     /// [`Self::leg_frames`] that the IK needs).
     #[must_use]
+    #[inline]
     pub fn leg_chain(&self, side: Side, q: &LegJoints) -> ([Pose; 6], Pose) {
         let a = q.to_array();
         let mut joints = [Pose::IDENTITY; 6];

@@ -54,12 +54,14 @@ pub mod joint {
 
 /// θ index of chain joint `k` (0 = hip yaw … 5 = ankle roll) of the stance leg.
 #[must_use]
+#[inline]
 pub const fn stance_index(k: usize) -> usize {
     3 + (5 - k)
 }
 
 /// θ index of chain joint `k` of the swing leg.
 #[must_use]
+#[inline]
 pub const fn swing_index(k: usize) -> usize {
     9 + k
 }
@@ -95,6 +97,7 @@ pub struct Kinematics {
 impl FloatingState {
     /// The stance leg's joints from θ.
     #[must_use]
+    #[inline]
     pub fn stance_leg(&self) -> LegJoints {
         let mut a = [0.0; 7];
         for (k, v) in a.iter_mut().take(6).enumerate() {
@@ -105,6 +108,7 @@ impl FloatingState {
 
     /// The swing leg's joints from θ.
     #[must_use]
+    #[inline]
     pub fn swing_leg(&self) -> LegJoints {
         let mut a = [0.0; 7];
         for (k, v) in a.iter_mut().take(6).enumerate() {

@@ -44,6 +44,7 @@ pub mod task {
 /// clamped there (see [`crate::angles::zyx_rate_matrix`]).
 pub const GIMBAL_MIN_COS: f64 = 1e-6;
 
+#[inline]
 fn put_angles(x: &mut TaskVector, row: usize, p: &Pose) -> bool {
     let a = zyx_from_rotation(&p.rotation);
     x[row] = a.yaw;
@@ -55,6 +56,7 @@ fn put_angles(x: &mut TaskVector, row: usize, p: &Pose) -> bool {
 /// The task vector x(θ) = K(θ) (eq. 8.27/8.29) from precomputed kinematics; also returns
 /// whether any frame is at the gimbal lock.
 #[must_use]
+#[inline]
 pub fn task_vector(state: &FloatingState, k: &Kinematics) -> (TaskVector, bool) {
     let mut x = TaskVector::zeros();
     let mut lock = put_angles(&mut x, task::COG_ANGLES, &k.cog);
@@ -79,6 +81,7 @@ pub fn forward(biped: &Biped, state: &FloatingState) -> TaskVector {
 /// not depend on the swing leg, the F1 rows only on the support rotations); the knee
 /// rows have a single 1 and report 0.
 #[must_use]
+#[inline]
 pub const fn row_support(row: usize) -> usize {
     match row {
         0..=5 => 9,
@@ -90,6 +93,7 @@ pub const fn row_support(row: usize) -> usize {
 
 /// Which frames each joint moves: (CoG, F1, F2) and the sign of its effect (stance-leg
 /// joints are traversed against their anatomical direction, so they turn the pelvis by −θ̇).
+#[inline]
 fn column_kind(j: usize) -> (bool, bool, bool, f64) {
     match j {
         0..=2 => (true, true, true, 1.0),
@@ -151,6 +155,7 @@ pub fn jacobian(biped: &Biped, state: &FloatingState) -> Jacobian {
 
 /// x_ref − x with angle rows wrapped to (−π, π] (the tracking error of eq. 8.40).
 #[must_use]
+#[inline]
 pub fn task_error(reference: &TaskVector, x: &TaskVector) -> TaskVector {
     let mut e = reference - x;
     for (row, v) in e.iter_mut().enumerate() {

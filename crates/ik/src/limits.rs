@@ -55,6 +55,7 @@ impl JointLimit {
     /// full speed (the interval collapses to ±max_velocity toward the range) — the start
     /// outside the limits is a status, never an error.
     #[must_use]
+    #[inline]
     pub fn velocity_box(&self, q: f64, dt: f64) -> (f64, f64) {
         let v = self.max_velocity;
         let lo = (-v).max((self.lower - q) / dt);
@@ -125,6 +126,7 @@ impl LegLimits {
 
     /// Limits in chain order (hip yaw, roll, pitch, knee, ankle pitch, roll, toe).
     #[must_use]
+    #[inline]
     pub fn to_array(&self) -> [JointLimit; 7] {
         [
             self.hip_yaw,
@@ -195,6 +197,7 @@ impl JointLimits {
 
     /// The limits of the leg of `side`.
     #[must_use]
+    #[inline]
     pub fn leg(&self, side: crate::Side) -> &LegLimits {
         match side {
             crate::Side::Left => &self.left,

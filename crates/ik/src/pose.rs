@@ -107,6 +107,7 @@ pub enum Axis {
 impl Axis {
     /// The unit vector of the axis.
     #[must_use]
+    #[inline]
     pub fn unit(self) -> Vector3<f64> {
         match self {
             Self::X => Vector3::x(),

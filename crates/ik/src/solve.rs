@@ -56,6 +56,7 @@ pub fn limit_of(biped: &Biped, support: Support, j: usize) -> JointLimit {
 
 /// The limits of every θ index in the current support model.
 #[must_use]
+#[inline]
 pub fn limits_of(biped: &Biped, support: Support) -> [JointLimit; DOF] {
     let st = biped.limits.leg(support.side).to_array();
     let sw = biped.limits.leg(support.side.other()).to_array();
