@@ -133,17 +133,40 @@ impl Axis {
     #[inline]
     pub fn post_rotate(self, m: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
         let (s, c) = math::sin_cos(angle);
-        let (i, j) = match self {
-            Self::X => (1, 2),
-            Self::Y => (2, 0),
-            Self::Z => (0, 1),
+        // Columns destructured rather than indexed by a run-time `i`: nalgebra's
+        // `column(i)` keeps a bounds-check panic path that the firmware's no-panic proof
+        // (examples/firmware/scripts/check-no-panic.py) finds reachable from the tick.
+        let [c0, c1, c2] = m.data.0;
+        // (a, b) -> (a·c + b·s, b·c − a·s): the two columns that rotate.
+        let turn = |a: [f64; 3], b: [f64; 3]| {
+            (
+                [
+                    a[0] * c + b[0] * s,
+                    a[1] * c + b[1] * s,
+                    a[2] * c + b[2] * s,
+                ],
+                [
+                    b[0] * c - a[0] * s,
+                    b[1] * c - a[1] * s,
+                    b[2] * c - a[2] * s,
+                ],
+            )
         };
-        let ci = m.column(i).into_owned();
-        let cj = m.column(j).into_owned();
-        let mut out = *m;
-        out.set_column(i, &(ci * c + cj * s));
-        out.set_column(j, &(cj * c - ci * s));
-        out
+        let columns = match self {
+            Self::X => {
+                let (a, b) = turn(c1, c2);
+                [c0, a, b]
+            }
+            Self::Y => {
+                let (a, b) = turn(c2, c0);
+                [b, c1, a]
+            }
+            Self::Z => {
+                let (a, b) = turn(c0, c1);
+                [a, b, c2]
+            }
+        };
+        Matrix3::from_data(nalgebra::ArrayStorage(columns))
     }
 }
 
@@ -152,4 +175,22 @@ impl Axis {
 #[must_use]
 pub fn rotation_zyx(yaw: f64, pitch: f64, roll: f64) -> Matrix3<f64> {
     Axis::Z.rotation(yaw) * Axis::Y.rotation(pitch) * Axis::X.rotation(roll)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `post_rotate` is the general product `m · rotation(angle)`, for each axis.
+    #[test]
+    fn post_rotate_is_the_product_with_the_axis_rotation() {
+        let m = rotation_zyx(0.7, -0.3, 1.1);
+        for axis in [Axis::X, Axis::Y, Axis::Z] {
+            for angle in [-2.5, -0.4, 0.0, 0.9, 3.0] {
+                let fast = axis.post_rotate(&m, angle);
+                let product = m * axis.rotation(angle);
+                assert!((fast - product).amax() < 1e-14, "{axis:?} {angle}");
+            }
+        }
+    }
 }
