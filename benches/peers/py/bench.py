@@ -79,7 +79,11 @@ def main() -> int:
     rows = []
     tb, tm, v = best(lambda: poise.assess(t, com, left, right, com_velocity=vel,
                                           subject={"leg_length_left": h, "leg_length_right": h}))
-    rows.append(("poise.assess (full verdict)", n, tb, tm))
+    rows.append(("poise.assess walking (full verdict, FPE/SFPE)", n, tb, tm))
+    stand = np.tile([0.0, 0.0, 0.95], (n, 1))
+    sl, sr = np.tile([0.0, 0.1, 0.0], (n, 1)), np.tile([0.0, -0.1, 0.0], (n, 1))
+    tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=np.zeros_like(stand)))
+    rows.append(("poise.assess quiet standing (stable, no step)", n, tq, tqm))
     ts, tsm, s = best(lambda: poise.saddle_evaluate(left[:, :2], right[:, :2], h, h, com, vel, 70.0))
     rows.append(("poise.saddle_evaluate (frame, U, XCoM, margins)", n, ts, tsm))
     tn, tnm, (xc, marg, ml, mr) = best(lambda: numpy_margins(left[:, :2], right[:, :2], h, com, vel))
@@ -100,7 +104,7 @@ def main() -> int:
         try:
             ga = gaitalytics_mos(trial)
             if ga is not None:
-                rec_rows.append(("gaitalytics load + segment + SpatialFeatures (MoS)", f, ga[0], ga[1]))
+                rec_rows.append(("gaitalytics load + segment + SpatialFeatures", f, ga[0], ga[1]))
         except Exception as e:  # a peer failing is reported, not fatal
             print(f"gaitalytics: failed: {type(e).__name__}: {e}")
     else:
@@ -152,7 +156,9 @@ mapping:
     tb, tm, out = best(run, repeat=2)
     names = [str(x) for x in out.coords["feature"].values]
     mos = [x for x in names if "margin" in x.lower() or "mos" in x.lower()]
-    print(f"gaitalytics: {len(names)} features, margin-of-stability features: {mos[:6]}")
+    print(f"gaitalytics: {len(names)} features {names}; margin-of-stability features: {mos[:6]}"
+          " (gaitalytics computes MoS only from an XCOM marker exported by the lab software;"
+          " this recording has none, so its row times load + segmentation + spatial features)")
     return tb, tm
 
 

@@ -2,8 +2,8 @@
 
     python crates/py/examples/assess_recording.py [RECORDING.c3d|.mcap] [OUT.png]
 
-Default recording: the first Schreiber & Moissenet 2019 trial in ../shared/data/ (relative
-to the repository root); default figure: crates/py/examples/out/assess_recording.png.
+Default recording: gaitalytics' treadmill_events.c3d (else the first Schreiber & Moissenet
+2019 trial) in ../shared/data/ (relative to the repository root); default figure: crates/py/examples/out/assess_recording.png.
 """
 from __future__ import annotations
 
@@ -34,7 +34,9 @@ def main() -> int:
     if len(sys.argv) > 1:
         path = pathlib.Path(sys.argv[1])
     else:
-        trials = sorted((ROOT.parent / "shared" / "data" / "schreiber_moissenet_2019").glob("*_C4_*.c3d"))
+        data = ROOT.parent / "shared" / "data"
+        trials = [p for p in [data / "gaitalytics" / "treadmill_events.c3d"] if p.exists()]
+        trials += sorted((data / "schreiber_moissenet_2019").glob("*_C4_*.c3d"))
         if not trials:
             print("SKIPPED: no recording given and none under ../shared/data/")
             return 0
@@ -84,7 +86,7 @@ def main() -> int:
     ax2.set_xlabel("time (s)")
     ax2.set_ylabel("MoS (m)")
     ax2.legend(fontsize=8)
-    ax2.set_title("Mediolateral margin of stability; foot strikes: -- heel/toe, : force plate (blue left, red right)")
+    ax2.set_title("Mediolateral margin of stability; foot strikes: -- heel/toe, -. Zeni, : force plate (blue left, red right)")
 
     fig.tight_layout()
     fig.savefig(out, dpi=110)
