@@ -349,14 +349,18 @@ where
             .filter(|p| p.1.is_finite())
             .collect::<Vec<_>>()
     };
-    chart.draw_series(LineSeries::new(
-        line(&s.com_margin),
-        RGBColor(20, 20, 20).stroke_width(1),
-    ))?;
-    chart.draw_series(LineSeries::new(
-        line(&s.xcom_margin),
-        RGBColor(140, 25, 150).stroke_width(2),
-    ))?;
+    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
+    chart.draw_series(
+        line(&s.com_margin)
+            .into_iter()
+            .map(|p| Circle::new(p, 1, RGBColor(20, 20, 20).filled())),
+    )?;
+    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
+    chart.draw_series(
+        line(&s.xcom_margin)
+            .into_iter()
+            .map(|p| Circle::new(p, 1, RGBColor(140, 25, 150).filled())),
+    )?;
     let mut labels = ticks(&chart, tr, yr, ());
     let (px, py) = chart.backend_coord(&(tr.0, yr.1));
     labels.push(Label::new(
@@ -397,14 +401,18 @@ where
             .filter(|p| p.1.is_finite())
             .collect::<Vec<_>>()
     };
-    chart.draw_series(LineSeries::new(
-        line(&s.zmp_margin),
-        RGBColor(240, 115, 0).stroke_width(1),
-    ))?;
-    chart.draw_series(LineSeries::new(
-        line(&s.cop_margin),
-        RGBColor(0, 0, 0).stroke_width(2),
-    ))?;
+    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
+    chart.draw_series(
+        line(&s.zmp_margin)
+            .into_iter()
+            .map(|p| Circle::new(p, 1, RGBColor(240, 115, 0).filled())),
+    )?;
+    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
+    chart.draw_series(
+        line(&s.cop_margin)
+            .into_iter()
+            .map(|p| Circle::new(p, 1, RGBColor(0, 0, 0).filled())),
+    )?;
     let mut labels = ticks(&chart, tr, yr, ());
     let (px, py) = chart.backend_coord(&(tr.0, yr.1));
     labels.push(Label::new(
