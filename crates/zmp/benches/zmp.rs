@@ -7,9 +7,11 @@ use core::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
+use nalgebra::Vector4;
+use poise_zmp::plan::PolySegment;
 use poise_zmp::{
-    FootPose, FootstepPlan, GaitTiming, PreviewController, PreviewGains, PreviewSettings, Side,
-    straight_walk,
+    ClosedFormLqr, ClosedFormSettings, FootPose, FootstepPlan, GaitTiming, PreviewController,
+    PreviewGains, PreviewSettings, SegmentSolution, Side, straight_walk,
 };
 
 fn reference_steps() -> Vec<FootPose> {
@@ -39,9 +41,35 @@ fn bench_preview(c: &mut Criterion) {
     });
 }
 
+fn bench_closed_form(c: &mut Criterion) {
+    let steps = reference_steps();
+    let plan = FootstepPlan::new(&steps, GaitTiming::default(), Vector2::zeros()).unwrap();
+    let mut segs = vec![
+        PolySegment {
+            t0: 0.0,
+            duration: 0.0,
+            coeffs: [Vector2::zeros(); 4]
+        };
+        plan.knot_count()
+    ];
+    let n = plan.segments_into(&mut segs).unwrap();
+    let p0 = plan.zmp_at(0.0);
+    let x0 = Vector4::new(p0.x, p0.y, 0.0, 0.0);
+    let mut sol = vec![SegmentSolution::default(); n];
+    c.bench_function("tedrake_plan_reference_walk", |b| {
+        b.iter(|| {
+            let lqr = ClosedFormLqr::new(&ClosedFormSettings::default()).unwrap();
+            let planned = lqr
+                .plan(black_box(&segs[..n]), &x0, &mut sol)
+                .map(|p| p.t_final());
+            black_box(planned)
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    targets = bench_preview
+    targets = bench_preview, bench_closed_form
 }
 criterion_main!(benches);
