@@ -58,8 +58,10 @@ mod sample;
 mod subject;
 mod verdict;
 
+pub use poise_fpe as fpe;
 pub use poise_saddle as saddle;
 pub use poise_saddle::Side;
+pub use poise_zmp as zmp;
 
 pub use assess::{Assessor, AssessorSettings};
 pub use error::SettingsError;

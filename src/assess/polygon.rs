@@ -8,6 +8,7 @@
 //! when no contact is known, both feet.
 
 use nalgebra::Vector2;
+use poise_zmp::ConvexPolygon;
 
 use crate::sample::{FootSample, Sample};
 use crate::subject::Subject;
@@ -16,14 +17,11 @@ use crate::subject::Subject;
 const MAX_VERTICES: usize = 12;
 
 /// The support polygon of one sample.
-pub(super) struct Support(Hull);
+pub(super) struct Support(ConvexPolygon<MAX_VERTICES>);
 
 impl Support {
     /// The polygon of the loaded feet, `None` when it spans no area.
     pub(super) fn of(s: &Sample, subject: &Subject) -> Option<Self> {
-        if !Hull::AVAILABLE {
-            return None;
-        }
         let mut pts = [Vector2::zeros(); 10];
         let mut n = 0;
         let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
@@ -39,12 +37,12 @@ impl Support {
             }
         }
         let used = pts.get(..n)?;
-        Hull::new(used).map(Support)
+        ConvexPolygon::hull(used).ok().map(Support)
     }
 
     /// Signed distance of `p` to the border (m, positive inside).
     pub(super) fn signed_distance(&self, p: Vector2<f64>) -> f64 {
-        self.0.signed_distance(p)
+        self.0.signed_distance(&p)
     }
 }
 
@@ -74,22 +72,5 @@ fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
                 cop,
             ]
         }
-    }
-}
-
-/// Stand-in until poise-zmp's `ConvexPolygon` lands on main: not computed.
-struct Hull;
-
-impl Hull {
-    /// `false` while this stand-in is in place: skip building the points.
-    const AVAILABLE: bool = false;
-
-    fn new(points: &[Vector2<f64>]) -> Option<Self> {
-        let _ = (points, MAX_VERTICES);
-        None
-    }
-
-    fn signed_distance(&self, _p: Vector2<f64>) -> f64 {
-        f64::NAN
     }
 }
