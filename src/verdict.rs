@@ -54,8 +54,9 @@ pub enum Reason {
     XcomInside,
     /// Marginal: the XCoM is inside the BoS but nearer the border than the threshold.
     XcomNearBorder,
-    /// Marginal: the XCoM is inside the BoS but the ZMP/CoP is outside the support
-    /// polygon.
+    /// Marginal: the XCoM is inside the BoS but the centre of pressure is outside the
+    /// support polygon: the measured CoP when force plates give one, else the
+    /// cart-table ZMP.
     ZmpOutsidePolygon,
     /// Step-required in single support: the step under way (eq. 7 landing) covers it.
     StepUnderWayCovers,

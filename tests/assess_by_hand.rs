@@ -94,3 +94,40 @@ fn cart_table_zmp_by_hand() {
     let k = 0.9 / 9.80665;
     assert!((v.zmp[0] + 0.98 * k).abs() < 1e-12 && (v.zmp[1] - 0.49 * k).abs() < 1e-12);
 }
+
+#[test]
+fn a_measured_cop_outranks_the_cart_table_zmp_for_the_class() {
+    // Standing still as above (XCoM margin 0.10 m), with c̈_x = −5 m/s²: the cart-table
+    // ZMP is at x = 0 + (0.95/9.80665)·5 = 0.484 m, far beyond the toes (feet at x = 0).
+    let mut a = assessor();
+    let feet = [
+        FootSample::from_cop(Vector3::new(0.0, 0.1, 0.0), Contact::On),
+        FootSample::from_cop(Vector3::new(0.0, -0.1, 0.0), Contact::On),
+    ];
+    let mut s = Sample::new(
+        0.0,
+        Vector3::new(0.0, 0.0, 0.95),
+        Some(Vector3::zeros()),
+        feet,
+    );
+    s.com_acceleration = Some(Vector3::new(-5.0, 0.0, 0.0));
+    let v = a.assess(&s);
+    assert!(
+        (v.zmp[0] - 0.95 / 9.80665 * 5.0).abs() < 1e-12 && v.zmp_margin < 0.0,
+        "{v:?}"
+    );
+    assert_eq!(
+        (v.class, v.reason),
+        (VerdictClass::Marginal, Reason::ZmpOutsidePolygon)
+    );
+    // The plates measure the CoP between the feet: inside the polygon, so the class
+    // follows the measured CoP, while the ZMP is still reported.
+    s.cop = Some(nalgebra::Vector2::new(0.0, 0.0));
+    s.t = 0.01;
+    let v = a.assess(&s);
+    assert!(v.cop_margin > 0.0 && v.zmp_margin < 0.0, "{v:?}");
+    assert_eq!(
+        (v.class, v.reason),
+        (VerdictClass::Stable, Reason::XcomInside)
+    );
+}

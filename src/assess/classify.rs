@@ -56,7 +56,15 @@ pub(super) fn finish(
     let thr = a.settings.marginal_threshold;
     let xm = st.xcom_margin.distance;
     if xm >= 0.0 {
-        let outside = [v.zmp_margin, v.cop_margin].iter().any(|m| *m < 0.0);
+        // A measured CoP (force plates) outranks the cart-table ZMP, which comes from a
+        // twice-differentiated marker CoM and is the noisier of the two (~0.1 m RMS
+        // from the plate CoP on the recordings in tests/real_data.rs).
+        let polygon_margin = if v.cop_margin.is_nan() {
+            v.zmp_margin
+        } else {
+            v.cop_margin
+        };
+        let outside = polygon_margin < 0.0;
         (v.class, v.reason) = if outside {
             (VerdictClass::Marginal, Reason::ZmpOutsidePolygon)
         } else if xm >= thr {
