@@ -1,5 +1,5 @@
 //! `poise generate PLAN.toml -o walk.mcap [--csv walk.csv]`: footstep plan → ZMP
-//! reference → CoM by Kajita's preview controller (poise-zmp), written as
+//! reference → CoM by Kajita's preview controller (poise-zmp, through the facade), written as
 //! `poise.BodyState` on `/body` (so `poise assess walk.mcap` judges the generated walk)
 //! and the full preview output on `/walk`.
 //!
@@ -15,7 +15,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use nalgebra::Vector2;
-use poise_zmp::{FootPose, FootstepPlan, GaitTiming, PreviewController, Side, straight_walk};
+use poise::zmp::{FootPose, FootstepPlan, GaitTiming, PreviewController, Side, straight_walk};
 use serde::{Deserialize, Serialize};
 
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
@@ -110,7 +110,7 @@ pub fn generate(args: &GenerateArgs) -> anyhow::Result<u8> {
     let timing = plan.timing.unwrap_or_default();
     let fp = FootstepPlan::new(&steps, timing, Vector2::zeros())
         .map_err(|e| anyhow::anyhow!("plan: {e}"))?;
-    let mut settings = poise_zmp::preview_gains::PreviewSettings::default();
+    let mut settings = poise::zmp::PreviewSettings::default();
     if let Some(dt) = plan.dt {
         settings.dt = dt;
     }
