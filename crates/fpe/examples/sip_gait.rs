@@ -1,7 +1,7 @@
 //! §7 gait: a rectilinear walk ending in an SFPE halt, a turning walk, and the collapse
 //! without energy maintenance, with the energy added per step (eq. 30).
 //!
-//! `cargo run -p poise-fpe --release --example walk`
+//! `cargo run -p poise-fpe --release --example sip_gait`
 
 use poise_fpe::*;
 
