@@ -327,12 +327,28 @@ where
     Ok(())
 }
 
-fn margin_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
+/// A margins-over-time panel as drawn: its labels so far and the backend coordinates
+/// of its top-left corner, centre and bottom-right corner, for the labels a caller adds.
+struct MarginPanel {
+    labels: Vec<Label>,
+    top_left: (i32, i32),
+    centre: (i32, i32),
+    bottom_right: (i32, i32),
+}
+
+/// Two margins over time as dots on the class band, with a zero line, ticks and a
+/// title: the frame the BoS and the support-polygon panels share.
+fn margin_dots<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    s: &Series,
+    series: [(&[f64], RGBColor); 2],
+    title: &str,
+) -> Res<MarginPanel>
 where
     DB::ErrorType: 'static,
 {
     let tr = range(s.t.iter().copied(), 0.0);
-    let yr = range(s.xcom_margin.iter().chain(&s.com_margin).copied(), 0.1);
+    let yr = range(series[0].0.iter().chain(series[1].0).copied(), 0.1);
     let mut chart = ChartBuilder::on(area).build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)?;
     chart
         .configure_mesh()
@@ -342,33 +358,42 @@ where
         .draw()?;
     class_band(&mut chart, s, yr)?;
     chart.draw_series(LineSeries::new([(tr.0, 0.0), (tr.1, 0.0)], BLACK.mix(0.6)))?;
-    let line = |v: &[f64]| {
-        s.t.iter()
-            .copied()
-            .zip(v.iter().copied())
-            .filter(|p| p.1.is_finite())
-            .collect::<Vec<_>>()
-    };
-    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
-    chart.draw_series(
-        line(&s.com_margin)
-            .into_iter()
-            .map(|p| Circle::new(p, 1, RGBColor(20, 20, 20).filled())),
-    )?;
-    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
-    chart.draw_series(
-        line(&s.xcom_margin)
-            .into_iter()
-            .map(|p| Circle::new(p, 1, RGBColor(140, 25, 150).filled())),
-    )?;
+    for (values, colour) in series {
+        // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
+        chart.draw_series(
+            s.t.iter()
+                .copied()
+                .zip(values.iter().copied())
+                .filter(|p| p.1.is_finite())
+                .map(|p| Circle::new(p, 1, colour.filled())),
+        )?;
+    }
     let mut labels = ticks(&chart, tr, yr, ());
     let (px, py) = chart.backend_coord(&(tr.0, yr.1));
-    labels.push(Label::new(
-        px,
-        py - 28,
-        19.0,
-        "BoS margin (m, + inside): XCoM (purple), CoM (black)".into(),
-    ));
+    labels.push(Label::new(px, py - 28, 19.0, title.into()));
+    Ok(MarginPanel {
+        labels,
+        top_left: (px, py),
+        centre: chart.backend_coord(&((tr.0 + tr.1) / 2.0, (yr.0 + yr.1) / 2.0)),
+        bottom_right: chart.backend_coord(&(tr.1, yr.0)),
+    })
+}
+
+fn margin_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
+where
+    DB::ErrorType: 'static,
+{
+    let panel = margin_dots(
+        area,
+        s,
+        [
+            (&s.com_margin, RGBColor(20, 20, 20)),
+            (&s.xcom_margin, RGBColor(140, 25, 150)),
+        ],
+        "BoS margin (m, + inside): XCoM (purple), CoM (black)",
+    )?;
+    let mut labels = panel.labels;
+    let (px, py) = panel.top_left;
     labels.push(Label::new(
         px,
         py - 8,
@@ -383,51 +408,23 @@ fn zmp_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> R
 where
     DB::ErrorType: 'static,
 {
-    let tr = range(s.t.iter().copied(), 0.0);
-    let yr = range(s.zmp_margin.iter().chain(&s.cop_margin).copied(), 0.1);
-    let mut chart = ChartBuilder::on(area).build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .disable_x_axis()
-        .disable_y_axis()
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
-    class_band(&mut chart, s, yr)?;
-    chart.draw_series(LineSeries::new([(tr.0, 0.0), (tr.1, 0.0)], BLACK.mix(0.6)))?;
-    let line = |v: &[f64]| {
-        s.t.iter()
-            .copied()
-            .zip(v.iter().copied())
-            .filter(|p| p.1.is_finite())
-            .collect::<Vec<_>>()
-    };
-    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
-    chart.draw_series(
-        line(&s.zmp_margin)
-            .into_iter()
-            .map(|p| Circle::new(p, 1, RGBColor(240, 115, 0).filled())),
+    let panel = margin_dots(
+        area,
+        s,
+        [
+            (&s.zmp_margin, RGBColor(240, 115, 0)),
+            (&s.cop_margin, RGBColor(0, 0, 0)),
+        ],
+        "Support-polygon margin (m, + inside): measured CoP (black), ZMP (orange)",
     )?;
-    // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
-    chart.draw_series(
-        line(&s.cop_margin)
-            .into_iter()
-            .map(|p| Circle::new(p, 1, RGBColor(0, 0, 0).filled())),
-    )?;
-    let mut labels = ticks(&chart, tr, yr, ());
-    let (px, py) = chart.backend_coord(&(tr.0, yr.1));
-    labels.push(Label::new(
-        px,
-        py - 28,
-        19.0,
-        "Support-polygon margin (m, + inside): measured CoP (black), ZMP (orange)".into(),
-    ));
+    let mut labels = panel.labels;
     if !s
         .zmp_margin
         .iter()
         .chain(&s.cop_margin)
         .any(|v| v.is_finite())
     {
-        let (cx, cy) = chart.backend_coord(&((tr.0 + tr.1) / 2.0, (yr.0 + yr.1) / 2.0));
+        let (cx, cy) = panel.centre;
         labels.push(Label::new(
             cx - 230,
             cy - 30,
@@ -441,7 +438,7 @@ where
             "(the core reported none: no acceleration, plates or support polygon)".into(),
         ));
     }
-    let (px, py) = chart.backend_coord(&(tr.1, yr.0));
+    let (px, py) = panel.bottom_right;
     labels.push(Label::new(px - 110, py + 30, 16.0, "log time (s)".into()));
     Ok(labels)
 }
