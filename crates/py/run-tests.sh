@@ -2,6 +2,7 @@
 # Builds the `poise` wheel into a venv and runs the Python tests (crates/py/tests).
 #
 #   bash crates/py/run-tests.sh [extra pytest args]
+#   bash crates/py/run-tests.sh --deps-only   # only make the venv and install the test deps
 #
 # POISE_PY_VENV   venv to use or create (default: crates/py/.venv)
 # PYTHON          interpreter that creates the venv (default: python3)
@@ -21,6 +22,10 @@ fi
 py="$venv/bin/python"
 "$py" -m pip install --quiet --upgrade pip
 "$py" -m pip install --quiet "maturin>=1.16,<2" pytest numpy pandas "dask[distributed]" matplotlib mcap
+if [[ "${1:-}" == "--deps-only" ]]; then
+    echo "run-tests: venv $venv ready (test dependencies only, no wheel)"
+    exit 0
+fi
 
 echo "run-tests: building and installing the wheel (pip install ./crates/py)"
 cd "$root"

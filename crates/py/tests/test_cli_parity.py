@@ -44,8 +44,7 @@ def cli_csv(mcap, out):
         pytest.skip("SKIPPED: neither $POISE_CLI nor cargo is available to run the CLI")
     cmd += ["assess", str(mcap), "--csv", str(out), "--quiet"]
     r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=1800)
-    if not out.exists():
-        pytest.skip(f"SKIPPED: the CLI's assess produced no CSV (exit {r.returncode}): {r.stderr[-400:]}")
+    assert out.exists(), f"the CLI's assess wrote no CSV (exit {r.returncode}): {r.stderr[-400:]}"
     with open(out, newline="") as fh:
         return list(csv.DictReader(fh))
 
