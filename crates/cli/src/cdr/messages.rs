@@ -1,7 +1,7 @@
 //! The ROS 2 messages poise reads: `geometry_msgs/msg/PointStamped`,
 //! `sensor_msgs/msg/JointState` and `poise/msg/BodyState`.
 
-use super::{CdrError, CdrReader};
+use super::{CdrError, CdrReader, CdrWriter};
 use crate::schema::{BodyState, FootState, Time, Vec3};
 
 /// A decoded `geometry_msgs/msg/PointStamped`.
@@ -71,6 +71,30 @@ pub fn decode_joint_state<'a>(msg: &'a [u8], out: &mut JointState<'a>) -> Result
         }
     }
     Ok(())
+}
+
+/// Encodes a `sensor_msgs/msg/JointState` (little-endian CDR) into `w`; `velocity` and
+/// `effort` may be empty (ROS 2: "empty when not known").
+pub fn encode_joint_state(
+    w: &mut CdrWriter,
+    stamp_ns: u64,
+    frame_id: &str,
+    name: &[&str],
+    position: &[f64],
+    velocity: &[f64],
+    effort: &[f64],
+) {
+    let len = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+    w.start().header(stamp_ns, frame_id).u32(len(name.len()));
+    for n in name {
+        w.string(n);
+    }
+    for seq in [position, velocity, effort] {
+        w.u32(len(seq.len()));
+        for v in seq {
+            w.f64(*v);
+        }
+    }
 }
 
 /// Decodes a `poise/msg/BodyState` (see [`crate::schema::ROS_BODY_STATE_MSG`]).

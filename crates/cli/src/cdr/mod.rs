@@ -10,6 +10,7 @@ mod writer;
 
 pub use messages::{
     JointState, PointStamped, decode_body_state, decode_joint_state, decode_point_stamped,
+    encode_joint_state,
 };
 pub use writer::CdrWriter;
 

@@ -68,6 +68,23 @@ float64 y
 float64 z
 ";
 
+/// The `ros2msg` text of [`ROS_JOINT_STATE`] (ROS 2 `sensor_msgs/msg/JointState`).
+pub const ROS_JOINT_STATE_MSG: &str = "\
+std_msgs/Header header
+string[] name
+float64[] position
+float64[] velocity
+float64[] effort
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+";
+
 /// The `ros2msg` text of [`ROS_POINT_STAMPED`].
 pub const ROS_POINT_STAMPED_MSG: &str = "\
 std_msgs/Header header
