@@ -17,6 +17,7 @@ pub mod cdr;
 pub mod cli;
 pub mod fuzz;
 pub mod import;
+pub mod joints;
 pub mod mcap_io;
 pub mod plot;
 pub mod schema;
