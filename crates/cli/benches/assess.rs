@@ -19,6 +19,7 @@ fn settings() -> EngineSettings {
         subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
         frontend: poise::FrontEndSettings::default(),
         assessor: poise::AssessorSettings::default(),
+        joints: Default::default(),
     }
 }
 

@@ -29,6 +29,7 @@ pub fn mcap(data: &[u8]) {
         subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
         frontend: poise::FrontEndSettings::default(),
         assessor: poise::AssessorSettings::default(),
+        joints: Default::default(),
     };
     let (Ok(engine), Ok(outputs)) = (
         Engine::new(settings),

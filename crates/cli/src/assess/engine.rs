@@ -50,6 +50,8 @@ pub struct EngineSettings {
     pub frontend: FrontEndSettings,
     /// Assessor settings.
     pub assessor: AssessorSettings,
+    /// The `sensor_msgs/msg/JointState` path (names, segments, CoM model, contacts).
+    pub joints: crate::joints::JointSettings,
 }
 
 /// Frame rate assumed when a log has a single marker frame, Hz.
@@ -92,6 +94,8 @@ pub struct Engine {
     queue: VecDeque<Pending>,
     assessor: Assessor,
     last_body_t: Option<f64>,
+    /// JointState front end, built at the first JointState (after any `/subject`).
+    joints: Option<crate::joints::JointInput>,
 }
 
 impl Engine {
@@ -111,6 +115,7 @@ impl Engine {
             queue: VecDeque::new(),
             assessor,
             last_body_t: None,
+            joints: None,
         })
     }
 
@@ -280,6 +285,41 @@ impl Engine {
         self.last_body_t = Some(t);
         let v = self.assessor.assess(&sample);
         sink.verdict(log_ns, channel, &v, Some(&sample), note)
+    }
+}
+
+impl Engine {
+    /// Assesses one `sensor_msgs/msg/JointState` (CDR) through poise-ik forward
+    /// kinematics ([`crate::joints`]); a missing joint, a NaN angle or undecodable bytes
+    /// give an invalid-input verdict whose note names the cause.
+    ///
+    /// # Errors
+    /// A sink error.
+    pub fn push_joints(
+        &mut self,
+        log_ns: u64,
+        channel: u16,
+        data: &[u8],
+        topic: &str,
+        sink: &mut impl Sink,
+    ) -> anyhow::Result<()> {
+        let s = &self.settings;
+        let input = self
+            .joints
+            .get_or_insert_with(|| crate::joints::JointInput::new(&s.joints, &s.subject));
+        match input.sample(data, log_ns) {
+            Ok((sample, _)) => {
+                self.last_body_t = Some(sample.t);
+                let v = self.assessor.assess(&sample);
+                sink.verdict(log_ns, channel, &v, Some(&sample), None)
+            }
+            Err(e) => {
+                let v =
+                    Verdict::invalid(log_ns as f64 * 1e-9, Reason::NotFinite(Input::ComPosition));
+                let note = format!("topic {topic} (sensor_msgs/msg/JointState): {e}");
+                sink.verdict(log_ns, channel, &v, None, Some(&note))
+            }
+        }
     }
 }
 

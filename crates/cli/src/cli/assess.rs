@@ -24,7 +24,8 @@ pub struct AssessArgs {
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// Subject (TOML: mass kg, height m, leg_length_left/right m, foot_length m;
-    /// optional [assessor] and [frontend] tables). Default: the log's /subject message.
+    /// optional [assessor], [frontend] and [joints] tables — [joints] maps JointState
+    /// names and sets the biped's segments). Default: the log's /subject message.
     #[arg(long)]
     pub subject: Option<PathBuf>,
     /// Marker set: a preset (any, plug-in-gait, isb, hbm2, opensim, fullbody2009) or a
@@ -50,6 +51,7 @@ struct SubjectFile {
     record: SubjectRecord,
     assessor: Option<AssessorSettings>,
     frontend: Option<FrontEndSettings>,
+    joints: Option<crate::joints::JointSettings>,
 }
 
 /// A `--markers` file.
@@ -134,7 +136,12 @@ pub fn engine_settings(args: &AssessArgs) -> anyhow::Result<(EngineSettings, boo
         subject,
         frontend: file.frontend.unwrap_or_default(),
         assessor: file.assessor.unwrap_or_default(),
+        joints: file.joints.unwrap_or_default(),
     };
+    settings
+        .joints
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--subject: {e}"))?;
     Ok((settings, args.subject.is_some()))
 }
 
@@ -229,7 +236,7 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<u8> {
     }
     if !report.had_samples {
         eprintln!(
-            "poise: {name}: no topic with samples poise can assess (poise.MarkerFrame, poise.BodyState, poise/msg/BodyState, geometry_msgs/msg/PointStamped)"
+            "poise: {name}: no topic with samples poise can assess (poise.MarkerFrame, poise.BodyState, poise/msg/BodyState, geometry_msgs/msg/PointStamped, sensor_msgs/msg/JointState)"
         );
         return Ok(EXIT_NOTHING_ASSESSABLE);
     }
