@@ -16,6 +16,9 @@ pub enum ChannelKind {
     BodyStateJson,
     /// `poise/msg/BodyState`, CDR.
     BodyStateCdr,
+    /// `sensor_msgs/msg/JointState`, CDR: joint angles through poise-ik forward kinematics
+    /// ([`crate::joints`]).
+    JointState,
     /// `geometry_msgs/msg/PointStamped`, CDR: one marker, labelled by the topic's last part.
     PointStamped(String),
     /// `poise.ForcePlate`, JSON.
@@ -39,6 +42,7 @@ impl ChannelKind {
             Self::MarkerFrameJson
                 | Self::BodyStateJson
                 | Self::BodyStateCdr
+                | Self::JointState
                 | Self::PointStamped(_)
         )
     }
@@ -65,17 +69,23 @@ pub fn classify(
         schema::FORCE_SAMPLE if json => ChannelKind::ForcePlate,
         schema::GAIT_EVENT if json => ChannelKind::GaitEvent,
         schema::SUBJECT if json => ChannelKind::Subject,
-        schema::MARKER_FRAME | schema::BODY_STATE | schema::FORCE_SAMPLE | schema::GAIT_EVENT => wrong("json"),
+        schema::MARKER_FRAME | schema::BODY_STATE | schema::FORCE_SAMPLE | schema::GAIT_EVENT => {
+            wrong("json")
+        }
         schema::ROS_BODY_STATE if cdr => ChannelKind::BodyStateCdr,
         schema::ROS_POINT_STAMPED if cdr => {
             let label = topic.rsplit('/').find(|s| !s.is_empty()).unwrap_or(topic);
             ChannelKind::PointStamped(label.to_owned())
         }
-        schema::ROS_BODY_STATE | schema::ROS_POINT_STAMPED => wrong("cdr"),
-        schema::ROS_JOINT_STATE => ChannelKind::Unsupported(
-            "joint-space input (sensor_msgs/msg/JointState) needs poise-ik forward kinematics, which the facade does not offer yet".into(),
-        ),
-        schema::VERDICT | schema::SCENE_UPDATE | "poise.Table" | "poise.WalkSample" => ChannelKind::Passive,
+        schema::ROS_JOINT_STATE if cdr => ChannelKind::JointState,
+        schema::ROS_BODY_STATE | schema::ROS_POINT_STAMPED | schema::ROS_JOINT_STATE => {
+            wrong("cdr")
+        }
+        schema::VERDICT
+        | schema::SCENE_UPDATE
+        | "poise.Table"
+        | "poise.WalkSample"
+        | "poise.IkSample" => ChannelKind::Passive,
         s if s.starts_with("foxglove.") => ChannelKind::Passive,
         _ => ChannelKind::Unsupported(format!(
             "schema `{schema_name}` (schema encoding `{schema_encoding}`, message encoding `{message_encoding}`) is not one poise reads"

@@ -324,6 +324,13 @@ impl<S: Sink> Visitor for Run<S> {
                 )?;
                 return Ok(());
             }
+            ChannelKind::JointState => {
+                self.summary.input_samples += 1;
+                let topic = self.topic(h.channel_id).to_owned();
+                self.engine
+                    .push_joints(h.log_time, h.channel_id, data, &topic, &mut self.sink)?;
+                return Ok(());
+            }
             ChannelKind::PointStamped(_) => self.point_stamped(h, data)?,
             ChannelKind::ForcePlate => self.force_plate(h, data),
             ChannelKind::GaitEvent => match decode::event(data) {
