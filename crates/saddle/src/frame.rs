@@ -8,7 +8,7 @@
 //!   d  = p_L − p_R            (ground plane)          D = |d|
 //!   u  = d / D                y_SS, pointing left (towards p_L)
 //!   x̂  = (u_y, −u_x)          x_SS, pointing forward
-//!   λ  = atan2(x̂_y, x̂_x)      angle of x_SS in TS (eq. 1)
+//!   λ  = atan2(x̂_y, x̂_x)      angle of x_SS in TS (eq. 1), = atan2(−d_x, d_y)
 //!   t  = 1/2 + (h_R² − h_L²) / (2 D²)      equal heights on p_R + t·d (eq. A.2)
 //!   s0 = p_R + t·d            saddle point (eq. A.5)
 //! ```
@@ -55,26 +55,44 @@ impl SaddleFrame {
         h_right: f64,
         feet_together_epsilon: f64,
     ) -> Result<Self, SaddleError> {
-        finite2(&left, Quantity::LeftCop)?;
-        finite2(&right, Quantity::RightCop)?;
-        positive(h_left, Quantity::LeftLegLength)?;
-        positive(h_right, Quantity::RightLegLength)?;
+        Self::build(left, right, h_left, h_right, feet_together_epsilon)
+    }
+
+    /// [`SaddleFrame::new`], always inlined: the per-sample path
+    /// ([`crate::SaddleSpace::margins`]) needs the frame's registers, not a call that
+    /// returns it through memory and spills everything else around it.
+    #[inline(always)]
+    pub(crate) fn build(
+        left: Vector2<f64>,
+        right: Vector2<f64>,
+        h_left: f64,
+        h_right: f64,
+        feet_together_epsilon: f64,
+    ) -> Result<Self, SaddleError> {
+        let frame = Self::unchecked(left, right, h_left, h_right);
+        frame.check(left, right, h_left, h_right, feet_together_epsilon)?;
+        Ok(frame)
+    }
+
+    /// The arithmetic of [`SaddleFrame::new`] without its checks: meaningful only once
+    /// [`SaddleFrame::check`] passes, but it never panics (bad inputs give NaN or ∞).
+    /// Checking after computing keeps the per-sample path one straight block of code,
+    /// which is what lets the compiler pick values with masks instead of branches.
+    #[inline(always)]
+    pub(crate) fn unchecked(
+        left: Vector2<f64>,
+        right: Vector2<f64>,
+        h_left: f64,
+        h_right: f64,
+    ) -> Self {
         let d = left - right;
+        // λ from d itself (atan2 is scale-invariant: x̂ = (d_y, −d_x)/D), so it does not
+        // wait for the root and the division below and runs alongside them. `+ 0.0`
+        // turns atan2's −0 (feet exactly side by side) into +0.
+        let lambda = math::atan2(-d.x, d.y) + 0.0;
         // sqrt(x² + y²) rather than hypot: ~3× faster, and an overflow to ∞ is caught
-        // just below.
+        // by the check.
         let cop_distance = math::sqrt(d.x * d.x + d.y * d.y);
-        if !cop_distance.is_finite() {
-            // Finite but huge coordinates can overflow the difference.
-            return Err(SaddleError::OutOfRange(Quantity::LeftCop));
-        }
-        if cop_distance < feet_together_epsilon
-            || feet_together_epsilon.is_nan()
-            || cop_distance == 0.0
-        {
-            return Err(SaddleError::FeetTogether {
-                distance: cop_distance,
-            });
-        }
         // One division, then products: divisions are the slow part of this function.
         let inv_d = 1.0 / cop_distance;
         let y_axis = d * inv_d;
@@ -82,18 +100,44 @@ impl SaddleFrame {
         // Eq. A.2 on the segment p_R + t·d, divided through by D² (see the module doc).
         let t = 0.5 + 0.5 * (h_right * h_right - h_left * h_left) * (inv_d * inv_d);
         let origin = right + d * t;
-        if !(t.is_finite() && origin.x.is_finite() && origin.y.is_finite()) {
-            return Err(SaddleError::OutOfRange(Quantity::LeftLegLength));
-        }
-        Ok(Self {
+        Self {
             origin,
             x_axis,
             y_axis,
-            // `+ 0.0` turns atan2's −0 (feet exactly side by side) into +0.
-            lambda: math::atan2(x_axis.y, x_axis.x) + 0.0,
+            lambda,
             cop_distance,
             t,
-        })
+        }
+    }
+
+    /// The errors of [`SaddleFrame::new`] for a frame from [`SaddleFrame::unchecked`]
+    /// with the same inputs, in order: the inputs, then the geometry.
+    #[inline(always)]
+    pub(crate) fn check(
+        &self,
+        left: Vector2<f64>,
+        right: Vector2<f64>,
+        h_left: f64,
+        h_right: f64,
+        feet_together_epsilon: f64,
+    ) -> Result<(), SaddleError> {
+        finite2(&left, Quantity::LeftCop)?;
+        finite2(&right, Quantity::RightCop)?;
+        positive(h_left, Quantity::LeftLegLength)?;
+        positive(h_right, Quantity::RightLegLength)?;
+        let distance = self.cop_distance;
+        if !distance.is_finite() {
+            // Finite but huge coordinates can overflow the difference.
+            return Err(SaddleError::OutOfRange(Quantity::LeftCop));
+        }
+        if distance < feet_together_epsilon || feet_together_epsilon.is_nan() || distance == 0.0 {
+            return Err(SaddleError::FeetTogether { distance });
+        }
+        let (t, origin) = (self.t, self.origin);
+        if !(t.is_finite() && origin.x.is_finite() && origin.y.is_finite()) {
+            return Err(SaddleError::OutOfRange(Quantity::LeftLegLength));
+        }
+        Ok(())
     }
 
     /// TS point → SS coordinates: R(λ)ᵀ (p − s0) (inverse of eq. 1).

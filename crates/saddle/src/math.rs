@@ -1,16 +1,17 @@
-//! The one math shim: every transcendental goes through `libm`, so host tests compute
-//! bit for bit what the Cortex-M4F computes.
+//! The one math shim: every transcendental goes through `libm` — or, for atan2, through
+//! [`atan2`]'s own `+ − × ÷` — so host tests compute bit for bit what the Cortex-M4F
+//! computes.
+
+mod atan2;
+
+/// Four-quadrant arctangent of `y / x`, in radians: inlined, one division, no branch
+/// (see the `atan2` module; within 1e-15 rad of `libm::atan2`).
+pub(crate) use atan2::atan2;
 
 /// Square root (`libm::sqrt`).
 #[inline]
 pub(crate) fn sqrt(x: f64) -> f64 {
     libm::sqrt(x)
-}
-
-/// Four-quadrant arctangent of `y / x`, in radians (`libm::atan2`).
-#[inline]
-pub(crate) fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
 }
 
 /// Cosine of an angle in radians (`libm::cos`).

@@ -93,7 +93,7 @@ impl SaddleSpace {
         h_left: f64,
         h_right: f64,
     ) -> Result<SaddleFrame, SaddleError> {
-        SaddleFrame::new(
+        SaddleFrame::build(
             left,
             right,
             h_left,
@@ -162,35 +162,52 @@ impl SaddleSpace {
     }
 
     /// Frame, CoM/XCoM in SS and both margins: what `evaluate` and `margins` share.
+    ///
+    /// Everything is computed first and checked afterwards, in the order the errors are
+    /// documented (CoM, velocity, frame, pendulum length, range): one straight block of
+    /// arithmetic, so the compiler picks values with masks rather than branches that a
+    /// stream of postures would mispredict. Bad inputs only make NaN or ∞ on the way.
     #[inline(always)]
     fn stability(&self, input: &SaddleInput) -> Result<Stability, SaddleError> {
-        finite3(&input.com, Quantity::ComPosition)?;
-        finite3(&input.com_velocity, Quantity::ComVelocity)?;
         let g = self.settings.gravity;
         let (l_left, l_right) = match self.settings.xcom_length {
             XcomLength::SupportLeg => (input.h_left, input.h_right),
             XcomLength::ComHeight => (input.com.z, input.com.z),
             XcomLength::Fixed(l) => (l, l),
         };
-        let frame = self.frame(input.left, input.right, input.h_left, input.h_right)?;
+        // 1/ω0 = sqrt(l/g) of both sides, ahead of knowing the CoM's side: the XCoM then
+        // does not wait for a division and a root after the CoM is in SS.
+        let inv_omega0_left = math::sqrt(l_left / g);
+        let inv_omega0_right = math::sqrt(l_right / g);
+        let frame = SaddleFrame::unchecked(input.left, input.right, input.h_left, input.h_right);
         let com_xy = input.com.xy();
         let vel_xy = input.com_velocity.xy();
         let c_ss = frame.to_saddle(com_xy);
         let v_ss = frame.to_saddle_vector(vel_xy);
         let side = Side::of_y_ss(c_ss.y);
-        let l = match side {
-            Side::Left => l_left,
-            Side::Right => l_right,
+        let left_side = c_ss.y >= 0.0;
+        let l = if left_side { l_left } else { l_right };
+        let inv_omega0 = if left_side {
+            inv_omega0_left
+        } else {
+            inv_omega0_right
         };
-        positive(l, Quantity::PendulumLength)?;
-        // 1/ω0 = sqrt(l/g): one division and one root, no second division on the way
-        // to the XCoM.
-        let inv_omega0 = math::sqrt(l / g);
         // XCoM = c + v/ω0 (Hof 2005); in SS directly, since eq. 1 is affine.
         let x_ss = c_ss + v_ss * inv_omega0;
         let bos = BaseOfSupport::new(&frame, self.settings.heel_to_cop);
         let [com_margin, xcom_margin] = bos.margins(&frame, c_ss, x_ss);
         let xcom = frame.to_task(x_ss);
+
+        finite3(&input.com, Quantity::ComPosition)?;
+        finite3(&input.com_velocity, Quantity::ComVelocity)?;
+        frame.check(
+            input.left,
+            input.right,
+            input.h_left,
+            input.h_right,
+            self.settings.feet_together_epsilon,
+        )?;
+        positive(l, Quantity::PendulumLength)?;
         // One probe instead of a dozen branches: a sum is finite iff every term is
         // (barring an overflow of the sum itself, out of range anyway). c_ss and x_ss
         // cover every input that reaches the margins (x_ss = c_ss + v_ss/ω0), the frame

@@ -23,6 +23,10 @@ use serde::{Deserialize, Serialize};
 use crate::frame::SaddleFrame;
 use crate::math;
 
+mod border;
+
+use border::Border;
+
 /// The BoS of eq. 9 in SS: half-width d_h along x_SS and the radii r_L, r_R.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BaseOfSupport {
@@ -77,7 +81,9 @@ impl BaseOfSupport {
     #[inline]
     pub fn contains(&self, p_ss: Vector2<f64>) -> bool {
         let r = self.radius(p_ss.y);
-        p_ss.x.abs() <= self.heel_to_cop && p_ss.x * p_ss.x + p_ss.y * p_ss.y <= r * r
+        // `&`, not `&&`: both sides are cheap, and a branch on the first would be
+        // mispredicted on a stream of postures.
+        (p_ss.x.abs() <= self.heel_to_cop) & (p_ss.x * p_ss.x + p_ss.y * p_ss.y <= r * r)
     }
 
     /// Signed distance (m, positive inside) of an SS point to the BoS border and the
@@ -109,127 +115,15 @@ impl BaseOfSupport {
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         let (nearest_ss, dist) = border.nearest(p_ss);
         let inside = self.contains(p_ss);
+        // −dist outside by flipping the sign bit: a select on `inside` (a combination of
+        // two comparisons) would be a branch.
+        let outside_sign = u64::from(!inside) << 63;
         Margin {
             inside,
-            distance: if inside { dist } else { -dist },
+            distance: f64::from_bits(dist.to_bits() ^ outside_sign),
             nearest_ss,
             nearest_ts: frame.to_task(nearest_ss),
         }
-    }
-}
-
-/// The border pieces of a BoS, computed once per posture.
-struct Border {
-    dh: f64,
-    /// Per half (left, right): radius, sign of y, half-width along x at the rim, y of
-    /// the rim (where the arc meets |x| = d_h, or y = 0 when r ≤ d_h).
-    halves: [(f64, f64, f64, f64); 2],
-    /// The stretch lo < |x| ≤ hi of y = 0 where one half sticks out past the other.
-    lo: f64,
-    hi: f64,
-}
-
-impl Border {
-    #[inline(always)]
-    fn of(b: &BaseOfSupport) -> Self {
-        let dh = b.heel_to_cop;
-        let half = |r: f64, sign: f64| {
-            let w = if r < dh { r } else { dh };
-            (r, sign, w, math::sqrt(r * r - w * w) * sign)
-        };
-        let (l, r) = (half(b.r_left, 1.0), half(b.r_right, -1.0));
-        let (lo, hi) = if l.2 < r.2 { (l.2, r.2) } else { (r.2, l.2) };
-        Self {
-            dh,
-            halves: [l, r],
-            lo,
-            hi,
-        }
-    }
-
-    /// Nearest point of the border and its (unsigned) distance.
-    ///
-    /// The border is symmetric in x_SS, so the search runs on |x| and the sign is put
-    /// back at the end. On x ≥ 0 the pieces are: per half, the arc from its apex
-    /// (0, ±r) to its rim end (w, rim) and, when r > d_h, the side segment x = d_h from
-    /// y = 0 to the rim; plus the stretch of y = 0 between the halves' widths. Only the
-    /// half on q's side of y = 0 needs searching: for q.y ≥ 0, every point of the lower
-    /// pieces is at least as far as their top end (w_R, 0) (the lower arc's nearest point
-    /// to an upper q is an end of it, and a side segment's is its top), and (w_R, 0) lies
-    /// on the stretch or on the upper half's end. The brute-force property test checks it.
-    #[inline(always)]
-    fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
-        let q = Vector2::new(p.x.abs(), p.y);
-        let (r, sign, half_width, rim) = self.halves[usize::from(q.y < 0.0)];
-        let n = math::sqrt(q.x * q.x + q.y * q.y);
-        // The arc: q's radial projection r·q/|q| when it falls on the arc (same side of
-        // y = 0 — guaranteed by the choice of half — and r·q.x ≤ w·|q|), at distance
-        // |n − r|; else its rim end (w, rim). The point itself is only divided out if
-        // the arc wins.
-        let radial = n > 0.0 && r * q.x <= half_width * n;
-        let mut best = if radial {
-            Nearest {
-                point: Vector2::zeros(),
-                dist2: (n - r) * (n - r),
-                radial: true,
-            }
-        } else if n == 0.0 {
-            // q = 0: every arc point is at distance r. Take the apex.
-            Nearest {
-                point: Vector2::new(0.0, r * sign),
-                dist2: r * r,
-                radial: false,
-            }
-        } else {
-            // Outside the arc's range (or NaN, which then propagates to the distance).
-            let end = Vector2::new(half_width, rim);
-            Nearest {
-                point: end,
-                dist2: (q - end).norm_squared(),
-                radial: false,
-            }
-        };
-        if r > self.dh {
-            let (y0, y1) = if sign > 0.0 { (0.0, rim) } else { (rim, 0.0) };
-            best.offer(q, Vector2::new(self.dh, clamp(q.y, y0, y1)));
-        }
-        if self.hi > self.lo {
-            best.offer(q, Vector2::new(clamp(q.x, self.lo, self.hi), 0.0));
-        }
-        let point = if best.radial { q * (r / n) } else { best.point };
-        let x = if p.x < 0.0 { -point.x } else { point.x };
-        (Vector2::new(x, point.y), math::sqrt(best.dist2))
-    }
-}
-
-/// Running minimum over candidate border points.
-struct Nearest {
-    point: Vector2<f64>,
-    dist2: f64,
-    /// The best so far is the arc's radial projection (its point not yet computed).
-    radial: bool,
-}
-
-impl Nearest {
-    #[inline]
-    fn offer(&mut self, p: Vector2<f64>, q: Vector2<f64>) {
-        let d2 = (p - q).norm_squared();
-        // A NaN candidate never wins.
-        if d2 < self.dist2 {
-            self.point = q;
-            self.dist2 = d2;
-            self.radial = false;
-        }
-    }
-}
-
-/// `x` limited to [lo, hi] (lo ≤ hi); a NaN maps to `lo` (`f64::clamp` passes NaN on).
-#[inline]
-fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
-    if x > lo {
-        if x < hi { x } else { hi }
-    } else {
-        lo
     }
 }
 

@@ -1,0 +1,146 @@
+//! Where the time of `SaddleSpace::margins` goes: each piece on the same seeded postures
+//! as `benches/saddle.rs`, as fastest / 10th-percentile / median batch times per sample
+//! (a batch of 1024 samples mostly runs inside one time slice, so these are robust on a
+//! loaded machine). Run twice: on 1024 different postures, where data-dependent branches
+//! are mispredicted, and on one posture repeated, where they are not; the difference is
+//! the cost of the branches.
+//!
+//! `cargo bench -p poise-saddle --bench pieces`
+
+use core::hint::black_box;
+use std::time::Instant;
+
+use nalgebra::{Vector2, Vector3};
+use poise_saddle::{BaseOfSupport, SaddleFrame, SaddleInput, SaddleSpace};
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn postures() -> Vec<SaddleInput> {
+    let mut r = Rng(0x5add_1e5e_ed00_0001);
+    (0..1024)
+        .map(|_| {
+            let right = Vector2::new(r.range(-0.5, 0.5), r.range(-0.2, 0.0));
+            let ang = r.range(0.0, core::f64::consts::PI);
+            let dist = r.range(0.1, 0.8);
+            let left = right + Vector2::new(ang.cos(), ang.sin()) * dist;
+            SaddleInput {
+                left,
+                right,
+                h_left: r.range(0.85, 1.05),
+                h_right: r.range(0.85, 1.05),
+                com: Vector3::new(r.range(-0.4, 0.4), r.range(-0.15, 0.15), r.range(0.85, 1.0)),
+                com_velocity: Vector3::new(
+                    r.range(0.5, 2.0),
+                    r.range(-0.3, 0.3),
+                    r.range(-0.1, 0.1),
+                ),
+                mass: r.range(50.0, 90.0),
+            }
+        })
+        .collect()
+}
+
+fn batches<T>(what: &str, inputs: &[T], mut f: impl FnMut(&T)) {
+    let mut per = Vec::with_capacity(3000);
+    for _ in 0..3000 {
+        let t0 = Instant::now();
+        for p in inputs {
+            f(black_box(p));
+        }
+        per.push(t0.elapsed().as_secs_f64() / inputs.len() as f64);
+    }
+    per.sort_by(f64::total_cmp);
+    eprintln!(
+        "{what:<40} fastest {:6.1} ns  p10 {:6.1} ns  median {:6.1} ns",
+        per[0] * 1e9,
+        per[per.len() / 10] * 1e9,
+        per[per.len() / 2] * 1e9
+    );
+}
+
+fn main() {
+    let inputs = postures();
+    let space = SaddleSpace::default();
+    let frames: Vec<_> = inputs
+        .iter()
+        .map(|p| {
+            let f = SaddleFrame::new(p.left, p.right, p.h_left, p.h_right, 1e-3).unwrap();
+            let c = f.to_saddle(p.com.xy());
+            let x = c + f.to_saddle_vector(p.com_velocity.xy()) * 0.3;
+            (f, c, x)
+        })
+        .collect();
+    let axes: Vec<_> = frames.iter().map(|f| f.0.x_axis).collect();
+    for round in 0..2 {
+        let inputs: Vec<SaddleInput> = if round == 0 {
+            inputs.clone()
+        } else {
+            vec![inputs[3]; 1024]
+        };
+        let frames: Vec<_> = if round == 0 {
+            frames.clone()
+        } else {
+            vec![frames[3]; 1024]
+        };
+        let axes: Vec<_> = if round == 0 {
+            axes.clone()
+        } else {
+            vec![axes[3]; 1024]
+        };
+        eprintln!(
+            "-- {}",
+            if round == 0 {
+                "random postures"
+            } else {
+                "one posture repeated"
+            }
+        );
+        batches("empty loop", &inputs, |p| {
+            black_box(p);
+        });
+        batches("libm::atan2(x_axis)", &axes, |a| {
+            black_box(libm::atan2(a.y, a.x));
+        });
+        batches("libm::sqrt", &axes, |a| {
+            black_box(libm::sqrt(a.y + 2.0));
+        });
+        batches("SaddleFrame::new", &inputs, |p| {
+            black_box(SaddleFrame::new(p.left, p.right, p.h_left, p.h_right, 1e-3)).ok();
+        });
+        batches("BoS::new + margins(2) given frame", &frames, |(f, c, x)| {
+            let b = BaseOfSupport::new(f, 0.1);
+            black_box(b.margins(f, *c, *x));
+        });
+        batches("BoS::margin (1) given frame", &frames, |(f, c, _)| {
+            let b = BaseOfSupport::new(f, 0.1);
+            black_box(b.margin(f, *c));
+        });
+        batches("SaddleSpace::margins", &inputs, |p| {
+            black_box(probe_margins(&space, p)).ok();
+        });
+        batches("SaddleSpace::evaluate", &inputs, |p| {
+            black_box(space.evaluate(p)).ok();
+        });
+    }
+}
+
+/// The hot path as one symbol, to read its machine code (`objdump -d -l` of the bench).
+#[inline(never)]
+pub fn probe_margins(
+    space: &SaddleSpace,
+    p: &SaddleInput,
+) -> Result<poise_saddle::Margins, poise_saddle::SaddleError> {
+    space.margins(p)
+}

@@ -1,0 +1,137 @@
+//! The BoS border of eq. 9 as pieces, and the nearest border point to an SS point.
+//!
+//! Written for a stream of postures, where the piece that wins changes from sample to
+//! sample and a mispredicted branch costs more than a few extra multiplications: every
+//! candidate is computed, the distance is a running minimum and the point is fetched by
+//! an index into the candidates. What keeps LLVM from turning this back into branches
+//! on x86: each `f64` select has a comparison of its own (two selects on one
+//! comparison, or a select whose comparison is also used elsewhere, become a branch),
+//! and a piece that does not exist is a candidate at +∞ rather than a flag. The one
+//! branch left picks the half (q.y < 0), which a real stream changes once per step.
+
+use nalgebra::Vector2;
+
+use super::BaseOfSupport;
+use crate::math;
+
+/// The border pieces of a BoS, computed once per posture.
+pub(super) struct Border {
+    /// Left half (y_SS ≥ 0), right half (y_SS < 0).
+    halves: [Half; 2],
+    /// The stretch lo ≤ |x| ≤ hi of y = 0 where one half sticks out past the other (m);
+    /// lo = +∞ when the halves are equally wide (no stretch).
+    lo: f64,
+    hi: f64,
+}
+
+/// One half of the BoS on x ≥ 0: the arc from its apex (0, ±r) to its rim end (w, rim)
+/// and, when r > d_h, the side segment x = d_h between y = 0 and the rim.
+#[derive(Clone, Copy)]
+struct Half {
+    /// Radius r (m).
+    r: f64,
+    /// Half-width at the rim, min(r, d_h) (m).
+    w: f64,
+    /// y of the rim end (m): ±sqrt(r² − w²), where the arc meets |x| = d_h (0 if r ≤ d_h).
+    rim: f64,
+    /// x of the side segment: d_h when r > d_h, else +∞ (no side segment) (m).
+    side_x: f64,
+    /// The side segment's y range (m): [0, rim] on the left, [rim, 0] on the right.
+    side_lo: f64,
+    side_hi: f64,
+}
+
+impl Half {
+    #[inline(always)]
+    fn new(r: f64, sign: f64, dh: f64) -> Self {
+        let w = if r < dh { r } else { dh };
+        // r² − w² with w = min(r, d_h), written so that no second select hangs on r < d_h:
+        // r² − d_h² where r ≥ d_h, else 0 (the same numbers; a NaN passes through).
+        let e = r * r - dh * dh;
+        let rim = math::sqrt(if e < 0.0 { 0.0 } else { e }) * sign;
+        let (side_lo, side_hi) = if sign > 0.0 { (0.0, rim) } else { (rim, 0.0) };
+        Self {
+            r,
+            w,
+            rim,
+            side_x: if r > dh { dh } else { f64::INFINITY },
+            side_lo,
+            side_hi,
+        }
+    }
+}
+
+impl Border {
+    #[inline(always)]
+    pub(super) fn of(b: &BaseOfSupport) -> Self {
+        let dh = b.heel_to_cop;
+        let (l, r) = (Half::new(b.r_left, 1.0, dh), Half::new(b.r_right, -1.0, dh));
+        let lo = if l.w < r.w { l.w } else { r.w };
+        let hi = if l.w > r.w { l.w } else { r.w };
+        // No stretch when the widths agree: lo = +∞ puts it at +∞ (clamp(x, ∞, hi) = ∞).
+        let lo = if hi > lo { lo } else { f64::INFINITY };
+        Self {
+            halves: [l, r],
+            lo,
+            hi,
+        }
+    }
+
+    /// Nearest point of the border and its (unsigned) distance (m).
+    ///
+    /// The border is symmetric in x_SS, so the search runs on q = (|x|, y) and the sign
+    /// is put back at the end. Only the half on q's side of y = 0 needs searching: for
+    /// q.y ≥ 0, every point of the lower pieces is at least as far as their top end
+    /// (w_R, 0) (the lower arc's nearest point to an upper q is an end of it, and a side
+    /// segment's is its top), and (w_R, 0) lies on the stretch or on the upper half's
+    /// end. The brute-force property test checks it. Candidates: the arc (q's radial
+    /// projection r·q/|q| when it falls on the arc, else its rim end; the apex for q = 0,
+    /// where every arc point is at distance r), the side segment, the stretch.
+    #[inline(always)]
+    pub(super) fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
+        let (qx, qy) = (p.x.abs(), p.y);
+        let h = &self.halves[usize::from(qy < 0.0)];
+        let n = math::sqrt(qx * qx + qy * qy);
+        // The arc: q's radial projection r·q/|q| when it falls on the arc — q is on the
+        // half's side (the choice of half) and r·q.x ≤ w·|q| — at distance |n − r|; else
+        // its rim end (w, rim). A NaN fails the test and propagates to the distance.
+        let radial = h.r * qx <= h.w * n;
+        let arc_d2 = (n - h.r) * (n - h.r);
+        let end_d2 = (qx - h.w) * (qx - h.w) + (qy - h.rim) * (qy - h.rim);
+        let d2 = if radial { arc_d2 } else { end_d2 };
+        // Which of the two won, from the result (`radial` may have no second use): they
+        // only tie when the projection is the rim end itself.
+        let arc_lost = d2 != arc_d2;
+        // q = 0: every arc point is at distance r (the test holds, arc_d2 = r²); the
+        // point is the apex (0, r) — q is then on the left half. Projecting the
+        // direction (0, 1) instead of q gives it without a select on the point:
+        // dir_y − q.y is 1 at q = 0 and exactly 0 elsewhere.
+        let dir_y = if n == 0.0 { 1.0 } else { qy };
+        let k = h.r / (n + (dir_y - qy));
+        let arc = [qx * k, dir_y * k];
+
+        // The side segment and the stretch of y = 0, each at +∞ when absent. `<`: a
+        // NaN never wins, and a tie keeps the earlier piece.
+        let side_y = clamp(qy, h.side_lo, h.side_hi);
+        let side_d2 = (qx - h.side_x) * (qx - h.side_x) + (qy - side_y) * (qy - side_y);
+        let stretch_x = clamp(qx, self.lo, self.hi);
+        let stretch_d2 = (qx - stretch_x) * (qx - stretch_x) + qy * qy;
+
+        let points = [arc, [h.w, h.rim], [h.side_x, side_y], [stretch_x, 0.0]];
+        let i = usize::from(arc_lost);
+        let i = if side_d2 < d2 { 2 } else { i };
+        let d2 = if side_d2 < d2 { side_d2 } else { d2 };
+        let i = if stretch_d2 < d2 { 3 } else { i };
+        let d2 = if stretch_d2 < d2 { stretch_d2 } else { d2 };
+        let [x, y] = points[i & 3];
+        let x = if p.x < 0.0 { -x } else { x };
+        (Vector2::new(x, y), math::sqrt(d2))
+    }
+}
+
+/// `x` limited to [lo, hi] (lo ≤ hi); a NaN maps to `lo` (`f64::clamp` passes NaN on).
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let below_hi = if x < hi { x } else { hi };
+    if x > lo { below_hi } else { lo }
+}
