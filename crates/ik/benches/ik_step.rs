@@ -120,6 +120,32 @@ fn bench_cpu(c: &mut Criterion<CpuTime>) {
             black_box(ik.step(&biped, black_box(&mut state), black_box(&reference), 0.001))
         });
     });
+    // The stages of one step, each on its own (on-CPU time): FK to the task vector, FK +
+    // Jacobian, the normal equations (FK + Jacobian + PI correction + H, g, velocity
+    // box), and the bounded solve of those normal equations.
+    group.bench_function("stage_fk_task_vector", |b| {
+        b.iter(|| black_box(forward(&biped, black_box(&start))))
+    });
+    group.bench_function("stage_fk_plus_jacobian", |b| {
+        b.iter(|| black_box(jacobian(&biped, black_box(&start))))
+    });
+    group.bench_function("stage_normal_equations", |b| {
+        b.iter(|| {
+            if ik.integral()[0].abs() > 1.0 {
+                ik.reset();
+            }
+            black_box(ik.normal_equations(&biped, black_box(&start), black_box(&reference), 0.001))
+        });
+    });
+    let (n, ..) = ik.normal_equations(&biped, &start, &reference, 0.001);
+    group.bench_function("stage_bounded_solve", |b| {
+        b.iter(|| {
+            let mut x = poise_ik::JointVector::zeros();
+            let n = black_box(&n);
+            let r = poise_ik::solve_box_qp(&n.h, &n.g, &n.lo, &n.hi, 64, &mut x);
+            black_box((r, x))
+        });
+    });
     group.finish();
 }
 

@@ -45,86 +45,122 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-/// Solves `l y = b` by Cholesky, `l` holding the lower triangle row-major on entry and
-/// L on return. Returns y and the smallest pivot L_ii², or None if a pivot is not
-/// positive (not positive definite, NaN).
-pub(crate) fn cholesky_solve<const N: usize>(
-    l: &mut [[f64; N]; N],
+/// Solves A y = b for symmetric positive definite A by an in-place LDLᵀ factorisation
+/// (right-looking, no square roots: Golub & Van Loan 2013, Algorithm 4.1.2). `a[j]`
+/// holds column j of A on entry (only the rows i ≥ j are read) and column j of L below
+/// the diagonal on return. Returns y and the smallest pivot d_j (= L_jj² of the Cholesky
+/// factor), or None if a pivot is not positive (not positive definite, NaN).
+pub(crate) fn ldl_solve<const N: usize>(
+    a: &mut [[f64; N]; N],
     b: &[f64; N],
 ) -> Option<([f64; N], f64)> {
     let mut min_pivot = f64::INFINITY;
-    // Reciprocals of the diagonal: one division per column instead of one per entry.
+    // Reciprocals of D: one division per column.
     let mut inv = [0.0f64; N];
-    for j in 0..N {
-        let (done, rest) = l.split_at_mut(j + 1);
-        let lj = done.last_mut()?;
-        let d = lj[j] - dot(&lj[..j], &lj[..j]);
+    for (k, r) in inv.iter_mut().enumerate() {
+        let (done, rest) = a.split_at_mut(k + 1);
+        let ck = done.last_mut()?;
+        let (pivot, below) = ck.split_at_mut(k + 1);
+        let d = *pivot.last()?;
         if !(d > 0.0 && d.is_finite()) {
             return None;
         }
         min_pivot = min_pivot.min(d);
-        let ljj = crate::math::sqrt(d);
-        lj[j] = ljj;
-        let r = 1.0 / ljj;
-        inv[j] = r;
-        for li in rest.iter_mut() {
-            li[j] = (li[j] - dot(&li[..j], &lj[..j])) * r;
+        *r = 1.0 / d;
+        // A_ij −= A_ik A_jk / d_k for k < j ≤ i: each trailing column j is an axpy of
+        // column k's rows i ≥ j (independent columns, so the updates overlap).
+        // `below` starts at row k + 1; trailing column j (offset `j` after k) from row j on.
+        for (j, (cj, &ajk)) in rest.iter_mut().zip(below.iter()).enumerate() {
+            let l = ajk * *r;
+            for (x, &y) in cj.iter_mut().skip(k + 1 + j).zip(below.iter().skip(j)) {
+                *x -= y * l;
+            }
+        }
+        for v in below.iter_mut() {
+            *v *= *r;
         }
     }
-    let mut y = [0.0f64; N];
-    for (i, li) in l.iter().enumerate() {
-        y[i] = (b[i] - dot(&li[..i], &y[..i])) * inv[i];
-    }
-    for i in (0..N).rev() {
-        let mut s = y[i];
-        for (k, lk) in l.iter().enumerate().skip(i + 1) {
-            s -= lk[i] * y[k];
+    let mut y = *b;
+    // L z = b (unit lower triangular), column by column.
+    for (k, ck) in a.iter().enumerate() {
+        let (head, tail) = y.split_at_mut(k + 1);
+        let yk = *head.last()?;
+        for (yi, &l) in tail.iter_mut().zip(ck.iter().skip(k + 1)) {
+            *yi -= l * yk;
         }
-        y[i] = s * inv[i];
+    }
+    for (yi, r) in y.iter_mut().zip(&inv) {
+        *yi *= r;
+    }
+    // Lᵀ x = D⁻¹ z, from the last row up.
+    for (k, ck) in a.iter().enumerate().rev() {
+        let (head, tail) = y.split_at_mut(k + 1);
+        let s = dot(ck.get(k + 1..)?, tail);
+        *head.last_mut()? -= s;
     }
     Some((y, min_pivot))
 }
 
+/// Solves A y = b (A SPD, `a[j]` = column j) and returns y and the smallest LDLᵀ pivot:
+/// the generated straight-line kernel of [`crate::ldl15`] for N = 15 (the IK step's size),
+/// [`ldl_solve`] on a copy otherwise. The type test is resolved at compile time.
+#[inline]
+fn factor_solve<const N: usize>(a: &[[f64; N]; N], b: &[f64; N]) -> Option<([f64; N], f64)> {
+    use core::any::Any;
+    let a15 = (a as &dyn Any).downcast_ref::<[[f64; 15]; 15]>();
+    let b15 = (b as &dyn Any).downcast_ref::<[f64; 15]>();
+    if let (Some(a15), Some(b15)) = (a15, b15) {
+        let (y15, p) = crate::ldl15::solve(a15, b15)?;
+        let mut y = [0.0; N];
+        for (o, v) in y.iter_mut().zip(y15) {
+            *o = v;
+        }
+        return Some((y, p));
+    }
+    let mut l = *a;
+    ldl_solve(&mut l, b)
+}
+
 /// Solves H y = g with the variables in `state` ≠ Free held at `x`.
+#[inline]
 fn reduced_solve<const N: usize>(
     h: &SMatrix<f64, N, N>,
     g: &SVector<f64, N>,
     x: &SVector<f64, N>,
     state: &[Bound; N],
 ) -> Option<(SVector<f64, N>, f64)> {
-    let mut l = [[0.0f64; N]; N];
-    let mut b = [0.0f64; N];
+    // nalgebra stores H column-major: `h.data.0[j]` is column j, as the solvers want.
     if state.iter().all(|s| *s == Bound::Free) {
-        // Fast path (no bound active): the lower triangle of H and g as they are.
-        for (i, row) in l.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate().take(i + 1) {
-                *v = h[(i, j)];
-            }
-            b[i] = g[i];
-        }
-        let (y, p) = cholesky_solve(&mut l, &b)?;
+        let (y, p) = factor_solve(&h.data.0, &g.data.0[0])?;
         return Some((SVector::from(y), p));
     }
-    for i in 0..N {
-        if state[i] == Bound::Free {
-            let mut bi = g[i];
-            for (j, v) in l[i].iter_mut().enumerate().take(i + 1) {
-                if state[j] == Bound::Free {
-                    *v = h[(i, j)];
+    // Held variables: their rows and columns become the identity, their value moves to
+    // the right-hand side of the free rows.
+    let mut a = h.data.0;
+    let [mut b] = g.data.0;
+    for (j, (cj, sj)) in a.iter_mut().zip(state).enumerate() {
+        if *sj == Bound::Free {
+            for (i, (aij, si)) in cj.iter_mut().zip(state).enumerate() {
+                if *si != Bound::Free {
+                    *aij = if i == j { 1.0 } else { 0.0 };
                 }
             }
-            for j in 0..N {
-                if state[j] != Bound::Free {
-                    bi -= h[(i, j)] * x[j];
-                }
-            }
-            b[i] = bi;
         } else {
-            l[i][i] = 1.0;
-            b[i] = x[i];
+            let xj = x[j];
+            for (i, ((aij, si), bi)) in cj.iter_mut().zip(state).zip(b.iter_mut()).enumerate() {
+                if *si == Bound::Free {
+                    *bi -= *aij * xj;
+                }
+                *aij = if i == j { 1.0 } else { 0.0 };
+            }
         }
     }
-    let (y, p) = cholesky_solve(&mut l, &b)?;
+    for ((bi, si), xi) in b.iter_mut().zip(state).zip(x.iter()) {
+        if *si != Bound::Free {
+            *bi = *xi;
+        }
+    }
+    let (y, p) = factor_solve(&a, &b)?;
     Some((SVector::from(y), p))
 }
 

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::angles::{Zyx, zyx_from_rotation};
 use crate::biped::{BipedJoints, LEG_AXES, LegJoints};
 use crate::pose::{Axis, Pose};
-use crate::{Biped, IkError, Side, Support};
+use crate::{Biped, IkError, Side, Support, math};
 
 /// Degrees of freedom of the floating-support model.
 pub const DOF: usize = 15;
@@ -170,7 +170,14 @@ impl FloatingState {
 
     /// Forward kinematics of the CoG, F1 and F2 frames and of every joint axis (thesis
     /// eq. 8.30: T(0→F1), T(0→CoG), T(0→F2)).
+    ///
+    /// One pass over the chain, in the world: the support rotations give F1; the stance
+    /// leg is walked foot → pelvis with each joint's inverse transform
+    /// (T_{k−1} = T_k Rot(axis_k, −θ_k) Trans(−offset_k)), which ends at the CoG frame;
+    /// the swing leg is walked pelvis → foot from there. Every joint's world axis and
+    /// origin is read off its frame on the way, with no second transform.
     #[must_use]
+    #[inline]
     pub fn kinematics(&self, biped: &Biped) -> Kinematics {
         let t = &self.theta;
         let mut axes = [Vector3::zeros(); DOF];
@@ -180,27 +187,42 @@ impl FloatingState {
         let r1 = Axis::Y.post_rotate(&r0, t[1]);
         let r2 = Axis::X.post_rotate(&r1, t[2]);
         axes[0] = Vector3::z();
-        axes[1] = r0.column(1).into_owned();
-        axes[2] = r1.column(0).into_owned();
+        axes[1] = Axis::Y.column_of(&r0);
+        axes[2] = Axis::X.column_of(&r1);
         let s = biped.support_offset(self.support.point);
         let f1 = Pose {
             rotation: r2,
             translation: self.anchor - r2 * s,
         };
-        // Stance leg, computed pelvis → foot, then inverted.
-        let stance = biped.leg_chain(self.support.side, &self.stance_leg());
-        let cog = f1.compose(&stance.1.inverse());
-        for (k, (jf, ax)) in stance.0.iter().zip(LEG_AXES).enumerate() {
-            axes[stance_index(k)] = cog.rotation * jf.rotation.column(ax as usize);
-            origins[stance_index(k)] = cog.transform_point(&jf.translation);
+        // Stance leg, foot → pelvis: start at the ankle-roll frame (the meta's rotation,
+        // the meta offset undone), chain index k = 5 … 0.
+        let (stance_side, swing_side) = (self.support.side, self.support.side.other());
+        let mut w = Pose {
+            rotation: f1.rotation,
+            translation: f1.translation - f1.rotation * biped.meta_offset(),
+        };
+        for (k, &ax) in LEG_AXES.iter().enumerate().rev() {
+            let j = stance_index(k);
+            axes[j] = ax.column_of(&w.rotation);
+            origins[j] = w.translation;
+            let (sn, cs) = math::sin_cos(t[j]);
+            w.rotation = ax.post_rotate_sc(&w.rotation, -sn, cs);
+            w.translation -= w.rotation * biped.joint_offset(stance_side, k);
         }
-        // Swing leg.
-        let swing = biped.leg_chain(self.support.side.other(), &self.swing_leg());
-        for (k, (jf, ax)) in swing.0.iter().zip(LEG_AXES).enumerate() {
-            axes[swing_index(k)] = cog.rotation * jf.rotation.column(ax as usize);
-            origins[swing_index(k)] = cog.transform_point(&jf.translation);
+        let cog = w;
+        // Swing leg, pelvis → foot.
+        for (k, &ax) in LEG_AXES.iter().enumerate() {
+            let j = swing_index(k);
+            w.translation += w.rotation * biped.joint_offset(swing_side, k);
+            let (sn, cs) = math::sin_cos(t[j]);
+            w.rotation = ax.post_rotate_sc(&w.rotation, sn, cs);
+            axes[j] = ax.column_of(&w.rotation);
+            origins[j] = w.translation;
         }
-        let f2 = cog.compose(&swing.1);
+        let f2 = Pose {
+            rotation: w.rotation,
+            translation: w.transform_point(&biped.meta_offset()),
+        };
         Kinematics {
             cog,
             f1,

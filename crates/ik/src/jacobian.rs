@@ -50,7 +50,11 @@ fn put_angles(x: &mut TaskVector, row: usize, p: &Pose) -> bool {
     x[row] = a.yaw;
     x[row + 1] = a.pitch;
     x[row + 2] = a.roll;
-    math::cos(a.pitch).abs() < GIMBAL_MIN_COS
+    // |cos pitch| < GIMBAL_MIN_COS without a cos call: the principal pitch is
+    // −asin R₃₁, so cos pitch = √(1 − R₃₁²) (and exactly ±π/2 on the lock branch).
+    let r31 = p.rotation[(2, 0)].clamp(-1.0, 1.0);
+    let locked = a.pitch.abs() == core::f64::consts::FRAC_PI_2;
+    locked || (1.0 - r31 * r31) < GIMBAL_MIN_COS * GIMBAL_MIN_COS
 }
 
 /// The task vector x(θ) = K(θ) (eq. 8.27/8.29) from precomputed kinematics; also returns
@@ -91,53 +95,86 @@ pub const fn row_support(row: usize) -> usize {
     }
 }
 
-/// Which frames each joint moves: (CoG, F1, F2) and the sign of its effect (stance-leg
-/// joints are traversed against their anatomical direction, so they turn the pelvis by −θ̇).
+/// The sign of joint j's effect: stance-leg joints are traversed against their
+/// anatomical direction, so they turn the pelvis by −θ̇.
 #[inline]
-fn column_kind(j: usize) -> (bool, bool, bool, f64) {
-    match j {
-        0..=2 => (true, true, true, 1.0),
-        3..=8 => (true, false, true, -1.0),
-        _ => (false, false, true, 1.0),
-    }
+fn column_sign(j: usize) -> f64 {
+    if (3..=8).contains(&j) { -1.0 } else { 1.0 }
 }
 
-/// The analytic Jacobian J_A = ∂K/∂θ (eq. 8.32), 17 × 15, written into `jac`: for joint
-/// j with world axis a and origin o, the angular velocity column is ±a and the linear
-/// velocity of a point p is ±a × (p − o); angular rows are mapped to ZYX-angle rates
-/// with [`crate::angles::zyx_rate_matrix`] at the frame's current angles (eq. 8.33),
+/// The non-zero blocks of J_A (see [`row_support`]), column by column: J's columns
+/// restricted to the rows of one frame. `cog[j]` = rows φ_CoG, p_CoG of column j < 9;
+/// `f1[j]` = rows φ_F1 of column j < 3; `f2[j]` = rows φ_F2, p_F2 of every column. The
+/// knee rows are the constant unit entries and are not stored.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Columns {
+    pub(crate) cog: [[f64; 6]; 9],
+    pub(crate) f1: [[f64; 3]; 3],
+    pub(crate) f2: [[f64; 6]; DOF],
+}
+
+/// One frame's six rows of a column: ZYX-angle rates E·a (eq. 8.33) and the linear
+/// velocity a × (p − o) of the frame origin p.
+#[inline]
+fn six(e: &Matrix3<f64>, a: &Vector3<f64>, p: &Vector3<f64>, o: &Vector3<f64>) -> [f64; 6] {
+    let w = e * a;
+    let v = a.cross(&(p - o));
+    [w.x, w.y, w.z, v.x, v.y, v.z]
+}
+
+/// The blocks of J_A from precomputed kinematics (eq. 8.32): for joint j with world
+/// axis a and origin o, the angular velocity column is ±a and the linear velocity of a
+/// point p is ±a × (p − o); angular rows are mapped to ZYX-angle rates with
+/// [`crate::angles::zyx_rate_matrix`] at the frame's current angles (eq. 8.33),
 /// evaluated from the rotation matrices directly.
-pub fn jacobian_into(k: &Kinematics, jac: &mut Jacobian) {
+#[inline]
+pub(crate) fn columns(k: &Kinematics) -> Columns {
     let e_cog: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.cog.rotation, GIMBAL_MIN_COS);
     let e_f1: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.f1.rotation, GIMBAL_MIN_COS);
     let e_f2: Matrix3<f64> = zyx_rate_matrix_from_rotation(&k.f2.rotation, GIMBAL_MIN_COS);
-    *jac = Jacobian::zeros();
-    // Write each 3-vector into its column directly (column-major storage: the three rows
-    // of a block are adjacent).
-    let put = |jac: &mut Jacobian, row: usize, col: usize, v: &Vector3<f64>| {
-        jac[(row, col)] = v.x;
-        jac[(row + 1, col)] = v.y;
-        jac[(row + 2, col)] = v.z;
+    let mut c = Columns {
+        cog: [[0.0; 6]; 9],
+        f1: [[0.0; 3]; 3],
+        f2: [[0.0; 6]; DOF],
     };
-    for j in 0..DOF {
-        let (cog, f1, f2, sign) = column_kind(j);
-        let a: Vector3<f64> = k.axes[j] * sign;
-        let o = k.origins[j];
-        if cog {
-            put(jac, task::COG_ANGLES, j, &(e_cog * a));
-            put(
-                jac,
-                task::COG_POSITION,
-                j,
-                &a.cross(&(k.cog.translation - o)),
-            );
+    for (j, (f2, (axis, o))) in
+        c.f2.iter_mut()
+            .zip(k.axes.iter().zip(&k.origins))
+            .enumerate()
+    {
+        let a = axis * column_sign(j);
+        *f2 = six(&e_f2, &a, &k.f2.translation, o);
+        if let Some(cog) = c.cog.get_mut(j) {
+            *cog = six(&e_cog, &a, &k.cog.translation, o);
         }
-        if f1 {
-            put(jac, task::F1_ANGLES, j, &(e_f1 * a));
+        if let Some(f1) = c.f1.get_mut(j) {
+            let w = e_f1 * a;
+            *f1 = [w.x, w.y, w.z];
         }
-        if f2 {
-            put(jac, task::F2_ANGLES, j, &(e_f2 * a));
-            put(jac, task::F2_POSITION, j, &a.cross(&(k.f2.translation - o)));
+    }
+    c
+}
+
+/// The analytic Jacobian J_A = ∂K/∂θ (eq. 8.32), 17 × 15, written into `jac` (the blocks
+/// of [`columns`] at their rows, zeros elsewhere, and the knee rows' unit entries).
+pub fn jacobian_into(k: &Kinematics, jac: &mut Jacobian) {
+    let c = columns(k);
+    *jac = Jacobian::zeros();
+    for (j, mut col) in jac.column_iter_mut().enumerate() {
+        let rows = col.as_mut_slice();
+        if let (Some(dst), Some(src)) = (rows.get_mut(task::F2_ANGLES..TASKS - 2), c.f2.get(j)) {
+            dst.copy_from_slice(src);
+        }
+        if let (Some(dst), Some(src)) = (
+            rows.get_mut(task::COG_ANGLES..task::F1_ANGLES),
+            c.cog.get(j),
+        ) {
+            dst.copy_from_slice(src);
+        }
+        if let (Some(dst), Some(src)) =
+            (rows.get_mut(task::F1_ANGLES..task::F2_ANGLES), c.f1.get(j))
+        {
+            dst.copy_from_slice(src);
         }
     }
     jac[(task::KNEE1, joint::STANCE_KNEE)] = 1.0;

@@ -44,7 +44,10 @@ mod error;
 pub mod floating;
 pub mod hjc;
 pub mod jacobian;
+#[rustfmt::skip]
+mod ldl15;
 pub mod limits;
+mod normal;
 pub mod pose;
 #[cfg(feature = "std")]
 pub mod qp;

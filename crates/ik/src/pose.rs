@@ -133,6 +133,14 @@ impl Axis {
     #[inline]
     pub fn post_rotate(self, m: &Matrix3<f64>, angle: f64) -> Matrix3<f64> {
         let (s, c) = math::sin_cos(angle);
+        self.post_rotate_sc(m, s, c)
+    }
+
+    /// [`Self::post_rotate`] from the angle's sine `s` and cosine `c` (so a caller that
+    /// needs both θ and −θ, or already has them, calls `sincos` once).
+    #[must_use]
+    #[inline]
+    pub(crate) fn post_rotate_sc(self, m: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
         // Columns destructured rather than indexed by a run-time `i`: nalgebra's
         // `column(i)` keeps a bounds-check panic path that the firmware's no-panic proof
         // (examples/firmware/scripts/check-no-panic.py) finds reachable from the tick.
@@ -167,6 +175,21 @@ impl Axis {
             }
         };
         Matrix3::from_data(nalgebra::ArrayStorage(columns))
+    }
+}
+
+impl Axis {
+    /// Column `self` of `m`: the world direction of this axis of a frame with rotation
+    /// `m` (a match rather than a run-time index: no bounds-check panic path).
+    #[must_use]
+    #[inline]
+    pub(crate) fn column_of(self, m: &Matrix3<f64>) -> Vector3<f64> {
+        let [c0, c1, c2] = m.data.0;
+        Vector3::from(match self {
+            Self::X => c0,
+            Self::Y => c1,
+            Self::Z => c2,
+        })
     }
 }
 

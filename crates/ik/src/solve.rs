@@ -17,11 +17,8 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::boxqp::{BoxQpReport, solve_box_qp};
-use crate::floating::joint;
 use crate::floating::{DOF, FloatingState, JointVector, leg_joint_of};
-use crate::jacobian::{
-    Jacobian, TASKS, TaskVector, jacobian_into, row_support, task, task_error, task_vector,
-};
+use crate::jacobian::{TaskVector, task, task_error};
 use crate::status::{StepFlags, StepReport, StepStatus};
 use crate::{Biped, IkError, IkSettings, JointLimit, Support};
 
@@ -70,15 +67,14 @@ pub fn limits_of(biped: &Biped, support: Support) -> [JointLimit; DOF] {
     out
 }
 
-/// The weighted IK with PI correction; holds the integral of the error and the work
-/// matrices (no allocation, ~3 KB).
+/// The weighted IK with PI correction; holds the settings and the integral of the error
+/// (no allocation; every work matrix of a step lives on the stack).
 #[derive(Clone, Debug)]
 pub struct IkSolver {
     /// Settings (validated in [`IkSolver::new`]).
     settings: IkSettings,
     /// ∫ e dt, task units × s.
     integral: TaskVector,
-    jac: Jacobian,
 }
 
 /// The normal equations of one step: H = JᵀWJ + λ²I, g = JᵀW v, and the velocity box.
@@ -94,6 +90,19 @@ pub struct NormalEquations {
     pub hi: SVector<f64, DOF>,
 }
 
+impl NormalEquations {
+    /// All zeros (a buffer for [`crate::normal::build`] to fill).
+    #[inline]
+    fn zeros() -> Self {
+        Self {
+            h: SMatrix::zeros(),
+            g: SVector::zeros(),
+            lo: SVector::zeros(),
+            hi: SVector::zeros(),
+        }
+    }
+}
+
 impl IkSolver {
     /// A solver with validated settings and a zero integral.
     pub fn new(settings: IkSettings) -> Result<Self, IkError> {
@@ -101,7 +110,6 @@ impl IkSolver {
         Ok(Self {
             settings,
             integral: TaskVector::zeros(),
-            jac: Jacobian::zeros(),
         })
     }
 
@@ -147,69 +155,19 @@ impl IkSolver {
         reference: &TaskReference,
         dt: f64,
     ) -> (NormalEquations, TaskVector, bool, bool) {
-        let k = state.kinematics(biped);
-        let (x, gimbal) = task_vector(state, &k);
-        jacobian_into(&k, &mut self.jac);
-        let e = task_error(&reference.x, &x);
-        let s = &self.settings;
-        let mut v = reference.xdot;
-        // A non-finite error (NaN geometry) must not poison the integral for good.
-        let integrate = e.iter().all(|v| v.is_finite());
-        for r in 0..TASKS {
-            let lim = s.integral_limit;
-            if integrate {
-                self.integral[r] = (self.integral[r] + e[r] * dt).clamp(-lim, lim);
-            }
-            v[r] += s.gain_p[r] * e[r] + s.gain_i[r] * self.integral[r];
-        }
-        // H = Jᵀ W J + λ² I and g = Jᵀ W v as a sum of weighted row outer products over each
-        // row's non-zero columns (J's block structure, see `row_support`), lower triangle
-        // only, then mirrored: ~4× fewer flops than the dense product.
-        let mut hl = [[0.0f64; DOF]; DOF];
-        let mut gl = [0.0f64; DOF];
-        for r in 0..TASKS {
-            let w = s.weights[r];
-            let n = row_support(r);
-            if w == 0.0 || n == 0 {
-                continue;
-            }
-            let mut row = [0.0f64; DOF];
-            for (c, v) in row.iter_mut().enumerate().take(n) {
-                *v = self.jac[(r, c)];
-            }
-            for i in 0..n {
-                let wi = w * row[i];
-                gl[i] += wi * v[r];
-                // Plain slices of equal length: no bounds checks, vectorisable.
-                for (hij, rj) in hl[i][..=i].iter_mut().zip(&row[..=i]) {
-                    *hij += wi * rj;
-                }
-            }
-        }
-        for (r, c) in [
-            (task::KNEE1, joint::STANCE_KNEE),
-            (task::KNEE2, joint::SWING_KNEE),
-        ] {
-            hl[c][c] += s.weights[r];
-            gl[c] += s.weights[r] * v[r];
-        }
-        for (i, row) in hl.iter_mut().enumerate() {
-            row[i] += s.damping;
-        }
-        let h = SMatrix::<f64, DOF, DOF>::from_fn(|i, j| if j <= i { hl[i][j] } else { hl[j][i] });
-        let g = SVector::<f64, DOF>::from(gl);
-        let mut lo = SVector::<f64, DOF>::zeros();
-        let mut hi = SVector::<f64, DOF>::zeros();
-        let mut outside = false;
         let limits = limits_of(biped, state.support);
-        for (j, l) in limits.iter().enumerate() {
-            let q = state.theta[j];
-            outside |= q < l.lower || q > l.upper;
-            let (a, b) = l.velocity_box(q, dt);
-            lo[j] = a;
-            hi[j] = b;
-        }
-        (NormalEquations { h, g, lo, hi }, e, gimbal, outside)
+        let mut n = NormalEquations::zeros();
+        let (e, gimbal, outside) = crate::normal::build(
+            &self.settings,
+            &mut self.integral,
+            biped,
+            state,
+            reference,
+            dt,
+            &limits,
+            &mut n,
+        );
+        (n, e, gimbal, outside)
     }
 
     /// One IK step of length `dt` (s), updating `state.theta` in place. Never fails: bad
@@ -238,13 +196,12 @@ impl IkSolver {
         dt: f64,
         solve: impl FnOnce(&NormalEquations, u32, &mut JointVector) -> BoxQpReport,
     ) -> StepReport {
-        let finite = reference
-            .x
-            .iter()
-            .chain(reference.xdot.iter())
-            .chain(state.theta.iter())
-            .all(|v| v.is_finite())
-            && state.anchor.iter().all(|v| v.is_finite())
+        // Branch-free over the 50 inputs (`&` of the flags, not a short-circuit `all`).
+        let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+        let finite = all_finite(reference.x.as_slice())
+            & all_finite(reference.xdot.as_slice())
+            & all_finite(state.theta.as_slice())
+            & all_finite(state.anchor.as_slice())
             && dt.is_finite()
             && dt > 0.0;
         let zero_qp = BoxQpReport {
@@ -262,7 +219,19 @@ impl IkSolver {
                 qp: zero_qp,
             };
         }
-        let (n, error, gimbal, outside) = self.normal_equations(biped, state, reference, dt);
+        // Written in place (no 2 KB return copy); every entry is overwritten.
+        let limits = limits_of(biped, state.support);
+        let mut n = NormalEquations::zeros();
+        let (error, gimbal, outside) = crate::normal::build(
+            &self.settings,
+            &mut self.integral,
+            biped,
+            state,
+            reference,
+            dt,
+            &limits,
+            &mut n,
+        );
         if !error.iter().all(|v| v.is_finite()) {
             // Unusable model (e.g. NaN segment lengths): report it, do not move.
             return StepReport {
@@ -290,7 +259,6 @@ impl IkSolver {
             theta_dot = JointVector::zeros();
             flags.iteration_limit = true;
         }
-        let limits = limits_of(biped, state.support);
         for (j, l) in limits.iter().enumerate() {
             let q = state.theta[j];
             let v = theta_dot[j].clamp(n.lo[j], n.hi[j]);
