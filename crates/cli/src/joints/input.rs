@@ -61,6 +61,8 @@ pub struct JointInput {
     /// The previous configuration: its support model, anchor and support rotations are
     /// kept (the support foot is the base, fixed in the world).
     state: Option<FloatingState>,
+    /// The last configuration in which the other foot was not below the support foot.
+    grounded: Option<FloatingState>,
 }
 
 impl JointInput {
@@ -73,6 +75,7 @@ impl JointInput {
             settings: settings.clone(),
             names: NameMap::new(settings),
             state: None,
+            grounded: None,
         }
     }
 
@@ -154,37 +157,54 @@ impl JointInput {
             ));
         }
         let joints = biped_joints(q);
-        let mut state = match self.state {
-            None => first_state(&model, &joints, self.settings.switch_hysteresis)?,
-            Some(prev) => with_legs(&prev, &joints),
+        let h = self.settings.switch_hysteresis;
+        let (mut state, mut fk) = match self.state {
+            None => {
+                let s = first_state(&model, &joints, h)?;
+                (s, model.evaluate(&s, None))
+            }
+            Some(prev) => {
+                let s = with_legs(&prev, &joints);
+                (s, model.evaluate(&s, None))
+            }
         };
-        let mut fk = model.evaluate(&state, None);
         let (st, sw) = side_indices(state.support.side);
-        let (stance, swing) = (fk.feet[st], fk.feet[sw]);
-        if swing.lowest < stance.lowest - self.settings.switch_hysteresis {
+        let sinking = fk.feet[sw].lowest < fk.feet[st].lowest;
+        if fk.feet[sw].lowest < fk.feet[st].lowest - h {
+            // Keeping this base would push the other foot into the ground: that foot is
+            // the one standing. It stood still since the last sample at which it was not
+            // below the base; re-base there (§8.3: the new support foot's world pose is its
+            // FK pose at the switch) and apply this sample's angles.
             let new = Support {
                 side: state.support.side.other(),
                 point: SupportPoint::Heel,
             };
-            state = state.rebase(&model.biped, new);
+            let from = self.grounded.or(self.state).unwrap_or(state);
+            state = with_legs(&from.rebase(&model.biped, new), &joints);
             fk = model.evaluate(&state, None);
+            self.grounded = None;
+        } else if !sinking {
+            self.grounded = Some(state);
         }
         if let Some(rates) = qd {
             let td = theta_rates(state.support.side, rates);
             fk.com_velocity = model.evaluate(&state, Some(&td)).com_velocity;
         }
         self.state = Some(state);
+        let ground = fk.feet[side_indices(state.support.side).0].lowest;
         let feet = [Side::Left, Side::Right].map(|side| {
             let f = &fk.feet[side_indices(side).0];
             let supporting = side == state.support.side;
-            self.foot_sample(f, supporting)
+            self.foot_sample(f, supporting, ground)
         });
         Ok((Sample::new(t, fk.com, fk.com_velocity, feet), fk))
     }
 
-    fn foot_sample(&self, f: &FootFk, supporting: bool) -> FootSample {
+    /// The Assessor's foot; `ground` is the support foot's lowest point (the ground level
+    /// the contact height is measured from), m.
+    fn foot_sample(&self, f: &FootFk, supporting: bool, ground: f64) -> FootSample {
         let s = &self.settings;
-        let contact = if supporting || f.lowest <= s.contact_height {
+        let contact = if supporting || f.lowest - ground <= s.contact_height {
             if f.pitch > s.heel_toe_pitch {
                 Contact::Heel
             } else if f.pitch < -s.heel_toe_pitch {

@@ -13,16 +13,18 @@
 //! **World frame.** A JointState has no floating-base pose, so the thesis's §8.3
 //! floating-support model places the body: the support foot is the base, fixed in the
 //! world. At the first sample the support foot stands flat, facing +x, its sole centre
-//! at the origin. While it supports, its world pose does not change; when support
-//! passes to the other foot the configuration is re-based
-//! (`poise_ik::FloatingState::rebase`): the new support foot's world pose is its FK pose
-//! at the switch, so every frame is continuous.
+//! at the origin (the left foot, unless the right would then be below it). While it
+//! supports, its world pose does not change; when support passes to the other foot the
+//! configuration is re-based (`poise_ik::FloatingState::rebase`): the new support foot's
+//! world pose is its FK pose at the switch, so every frame is continuous.
 //!
-//! **Support.** JointState has no contact flags: support passes to the other foot when
-//! its lowest sole point is lower than the support foot's by more than
-//! [`JointSettings::switch_hysteresis`] (2 mm). The support foot is in contact; the other
-//! is in contact when its lowest sole point is at most [`JointSettings::contact_height`]
-//! (1 cm) high. A foot in contact pitched toes-up by more than
+//! **Support.** JointState has no contact flags; gravity decides. Support passes to the
+//! other foot when, with the support foot kept fixed, the other foot would sink below it
+//! by more than [`JointSettings::switch_hysteresis`] (1 mm): that foot is the one standing,
+//! so the model is re-based onto its pose of the last sample at which it was not below
+//! the support foot. The support foot is in contact; the other is in contact when its
+//! lowest sole point is at most [`JointSettings::contact_height`] (1 cm) above the
+//! support foot's. A foot in contact pitched toes-up by more than
 //! [`JointSettings::heel_toe_pitch`] is on its heel, toes-down on its toe.
 //!
 //! **CoM.** Whole-body (Winter's segment masses, the subject's height and mass) unless

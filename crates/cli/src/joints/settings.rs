@@ -81,10 +81,12 @@ pub struct JointSettings {
     /// The CoM model. Default: whole body.
     pub com: ComModel,
     /// A foot is in contact when its lowest sole point (heel, 1st or 5th metatarsal head)
-    /// is at most this high, m. Default 0.01.
+    /// is at most this high above the support foot's, m. Default 0.01.
     pub contact_height: f64,
-    /// Support passes to the other foot when its lowest sole point is lower than the
-    /// support foot's by more than this, m. Default 0.002.
+    /// Support passes to the other foot when, with the support foot kept fixed, the other
+    /// foot's lowest sole point would be lower than the support foot's by more than this,
+    /// m. Default 0.001. Smaller follows exact (generated) joints more closely at the
+    /// switch; larger avoids switching back and forth on noisy encoders in double support.
     pub switch_hysteresis: f64,
     /// A foot in contact with its sole pitched by more than this is on its heel (toes
     /// up) or its toe (toes down), rad. Default 0.1.
@@ -98,7 +100,7 @@ impl Default for JointSettings {
             segments: None,
             com: ComModel::WholeBody,
             contact_height: 0.01,
-            switch_hysteresis: 0.002,
+            switch_hysteresis: 0.001,
             heel_toe_pitch: 0.1,
         }
     }
