@@ -5,7 +5,7 @@ positive definite system (the normal equations of the IK step, 15 DOF).
 Why generated: at N = 15 the loops of a generic factorisation cost more than their
 arithmetic (short, variable trip counts; vector loads of just-stored scalars stall on
 store forwarding). Unrolled, every entry of L is an SSA value and the kernel reads H and
-writes nothing but its result. Crout order, row by row (Golub & Van Loan 2013, §4.1.2):
+writes nothing but its result. Crout order, row by row, two rows interleaved (Golub & Van Loan 2013, §4.1.2):
   u_ij = a_ij − Σ_{k<j} u_ik l_jk,  l_ij = u_ij / d_j,  d_i = a_ii − Σ_{k<i} u_ik l_ik,
 then L z = b, x = L⁻ᵀ D⁻¹ z.
 
@@ -28,18 +28,34 @@ w(f"    let [{', '.join(f'c{j}' for j in range(N))}] = a;")
 for j in range(N):
     w(f"    let [{', '.join(f'a{i}_{j}' if i >= j else '_' for i in range(N))}] = *c{j};")
 w("    let mut min_pivot = f64::INFINITY;")
-for i in range(N):
-    for j in range(i):
-        terms = "".join(f" - u{i}_{k} * l{j}_{k}" for k in range(j))
-        w(f"    let u{i}_{j} = a{i}_{j}{terms};")
-        w(f"    let l{i}_{j} = u{i}_{j} * r{j};")
-    terms = "".join(f" - u{i}_{k} * l{i}_{k}" for k in range(i))
-    w(f"    let d{i} = a{i}_{i}{terms};")
+def dot(i, j, upto):
+    return "".join(f" - u{i}_{k} * l{j}_{k}" for k in range(upto))
+
+
+def pivot(i):
+    w(f"    let d{i} = a{i}_{i}{dot(i, i, i)};")
     w(f"    if !(d{i} > 0.0 && d{i}.is_finite()) {{")
     w("        return None;")
     w("    }")
     w(f"    min_pivot = min_pivot.min(d{i});")
     w(f"    let r{i} = 1.0 / d{i};")
+
+
+# Rows two at a time, their statements interleaved: u_ij and u_(i+1)j have the same shape
+# (and d_i, u_(i+1)i share l_ik), so the SLP vectoriser can pair them.
+for i in range(0, N, 2):
+    rows = [i, i + 1] if i + 1 < N else [i]
+    for j in range(i):
+        for r in rows:
+            w(f"    let u{r}_{j} = a{r}_{j}{dot(r, j, j)};")
+        for r in rows:
+            w(f"    let l{r}_{j} = u{r}_{j} * r{j};")
+    if len(rows) == 2:
+        w(f"    let u{i + 1}_{i} = a{i + 1}_{i}{dot(i + 1, i, i)};")
+    pivot(i)
+    if len(rows) == 2:
+        w(f"    let l{i + 1}_{i} = u{i + 1}_{i} * r{i};")
+        pivot(i + 1)
 w(f"    let [{', '.join(f'b{i}' for i in range(N))}] = *b;")
 for i in range(N):
     terms = "".join(f" - l{i}_{k} * z{k}" for k in range(i))

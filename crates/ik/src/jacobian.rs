@@ -62,11 +62,38 @@ fn put_angles(x: &mut TaskVector, row: usize, p: &Pose) -> bool {
 #[must_use]
 #[inline]
 pub fn task_vector(state: &FloatingState, k: &Kinematics) -> (TaskVector, bool) {
+    task_vector_from(state, k, false)
+}
+
+/// [`task_vector`]; with `k_of_state` (the caller guarantees `k` = kinematics of `state`)
+/// φ_F1 is read off θ1–θ3 when they are the principal ZYX angles of T(0→F1) — R(0→F1) =
+/// Rz(θ1) Ry(θ2) Rx(θ3) by construction (eq. 8.29) — instead of three inverse
+/// trigonometric calls on the matrix; the same angles up to round-off.
+#[inline]
+pub(crate) fn task_vector_from(
+    state: &FloatingState,
+    k: &Kinematics,
+    k_of_state: bool,
+) -> (TaskVector, bool) {
+    use core::f64::consts::{FRAC_PI_2, PI};
     let mut x = TaskVector::zeros();
     let mut lock = put_angles(&mut x, task::COG_ANGLES, &k.cog);
     x.fixed_rows_mut::<3>(task::COG_POSITION)
         .copy_from(&k.cog.translation);
-    lock |= put_angles(&mut x, task::F1_ANGLES, &k.f1);
+    let t = &state.theta;
+    let (yaw, pitch, roll) = (
+        t[joint::SUPPORT_YAW],
+        t[joint::SUPPORT_PITCH],
+        t[joint::SUPPORT_ROLL],
+    );
+    // Principal branch, clear of the gimbal band (|pitch| ≥ π/2 − 1.4e-6) and of ±π.
+    if k_of_state && pitch.abs() < FRAC_PI_2 - 1e-5 && yaw.abs() < PI && roll.abs() < PI {
+        x[task::F1_ANGLES] = yaw;
+        x[task::F1_ANGLES + 1] = pitch;
+        x[task::F1_ANGLES + 2] = roll;
+    } else {
+        lock |= put_angles(&mut x, task::F1_ANGLES, &k.f1);
+    }
     lock |= put_angles(&mut x, task::F2_ANGLES, &k.f2);
     x.fixed_rows_mut::<3>(task::F2_POSITION)
         .copy_from(&k.f2.translation);

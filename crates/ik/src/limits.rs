@@ -57,9 +57,18 @@ impl JointLimit {
     #[must_use]
     #[inline]
     pub fn velocity_box(&self, q: f64, dt: f64) -> (f64, f64) {
+        self.velocity_box_rate(q, 1.0 / dt)
+    }
+
+    /// [`Self::velocity_box`] with `rate` = 1/dt (1/s) precomputed: the IK step bounds 15
+    /// joints with one division instead of 30. The step clamps the integrated angle to
+    /// the range, so the last-ulp difference to `/ dt` cannot carry a joint outside it.
+    #[must_use]
+    #[inline]
+    pub(crate) fn velocity_box_rate(&self, q: f64, rate: f64) -> (f64, f64) {
         let v = self.max_velocity;
-        let lo = (-v).max((self.lower - q) / dt);
-        let hi = v.min((self.upper - q) / dt);
+        let lo = (-v).max((self.lower - q) * rate);
+        let hi = v.min((self.upper - q) * rate);
         if lo <= hi {
             (lo, hi)
         } else if q > self.upper {

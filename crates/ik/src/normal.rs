@@ -12,7 +12,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::floating::{DOF, FloatingState, joint};
-use crate::jacobian::{Columns, TaskVector, columns, task, task_error, task_vector};
+use crate::jacobian::{Columns, TaskVector, columns, task, task_error, task_vector_from};
 use crate::solve::{NormalEquations, TaskReference};
 use crate::{Biped, IkSettings, JointLimit};
 
@@ -61,7 +61,7 @@ pub(crate) fn build(
     out: &mut NormalEquations,
 ) -> (TaskVector, bool, bool) {
     let k = state.kinematics(biped);
-    let (x, gimbal) = task_vector(state, &k);
+    let (x, gimbal) = task_vector_from(state, &k, true);
     let cols = columns(&k);
     let e = task_error(&reference.x, &x);
     let s = settings;
@@ -77,6 +77,7 @@ pub(crate) fn build(
     }
     assemble(&cols, s, &v, &mut out.h, &mut out.g);
     let mut outside = false;
+    let rate = 1.0 / dt;
     for (((l, q), lo), hi) in limits
         .iter()
         .zip(state.theta.iter())
@@ -84,7 +85,7 @@ pub(crate) fn build(
         .zip(out.hi.iter_mut())
     {
         outside |= *q < l.lower || *q > l.upper;
-        (*lo, *hi) = l.velocity_box(*q, dt);
+        (*lo, *hi) = l.velocity_box_rate(*q, rate);
     }
     (e, gimbal, outside)
 }
