@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use poise_cli::assess::{Engine, EngineSettings, Outputs, assess_stream};
+use poise_cli::assess::{Engine, EngineSettings, OutputSettings, Outputs, assess_stream};
 use poise_cli::mcap_io::Compression;
 use poise_cli::synth::{Encoding, Scenario, write_log};
 
@@ -48,7 +48,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let engine = Engine::new(settings()).expect("engine");
                 let outputs =
-                    Outputs::create(Some(&out), None, Compression::Lz4, 30.0).expect("outputs");
+                    Outputs::create(Some(&out), None, &OutputSettings::default()).expect("outputs");
                 let (report, outputs) =
                     assess_stream(std::io::Cursor::new(&bytes), engine, outputs, None, true)
                         .expect("assess");

@@ -33,7 +33,7 @@ pub fn mcap(data: &[u8]) {
     };
     let (Ok(engine), Ok(outputs)) = (
         Engine::new(settings),
-        Outputs::create(None, None, Default::default(), 30.0),
+        Outputs::create(None, None, &crate::assess::OutputSettings::default()),
     ) else {
         return;
     };

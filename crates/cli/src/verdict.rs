@@ -1,8 +1,24 @@
-//! `poise.Verdict`: the JSON form of the core's [`poise::Verdict`] for one sample, plus the
-//! sample's own CoM and foot CoPs (inputs, so a viewer can draw them). Every number is
-//! the core's; non-finite values (not computed) are written as `null`.
+//! The verdict message: the core's [`poise::Verdict`] for one sample, plus the sample's
+//! own CoM and foot CoPs (inputs, so a viewer can draw them). Every number is the core's.
+//!
+//! Two encodings of one message, [`VerdictMsg`]:
+//! - **CDR** (default of `poise assess`): `poise/msg/Verdict`, a ROS 2 message with a
+//!   `ros2msg` schema ([`VERDICT_ROS2MSG`]) that Foxglove and the Python `mcap-ros2-support`
+//!   reader decode; about 400 bytes, not-computed values are NaN.
+//! - **JSON**: `poise.Verdict` with a JSON Schema ([`VERDICT_SCHEMA`]); about 1 KB,
+//!   not-computed values are `null`. Written by a hand-made writer ([`write_json`]) that
+//!   produces exactly serde_json's bytes without its per-field machinery.
+//!
+//! [`decode`] reads either back into a [`VerdictMsg`].
+
+mod cdr;
+mod json;
+
+pub use cdr::{VERDICT_ROS2MSG, decode_cdr, encode_cdr};
+pub use json::write_json;
 
 use std::borrow::Cow;
+use std::fmt::Write as _;
 
 use poise::{Input, Reason, Sample, SupportPhase, Verdict, VerdictClass};
 use serde::{Deserialize, Serialize};
@@ -76,6 +92,92 @@ pub fn reason_text(r: Reason) -> Cow<'static, str> {
         Reason::OutOfRange(i) => Cow::Owned(format!("out_of_range:{}", input_name(i))),
         #[allow(unreachable_patterns)]
         _ => Cow::Borrowed("other"),
+    }
+}
+
+/// Writes the reason into `out` (cleared first), without allocating once `out` has grown:
+/// the same text as [`reason_text`].
+pub fn write_reason(r: Reason, out: &mut String) {
+    out.clear();
+    match r {
+        Reason::MissingMarker(role) => {
+            let _ = write!(out, "missing_marker:{}", role.name());
+        }
+        Reason::NotFinite(i) => {
+            let _ = write!(out, "not_finite:{}", input_name(i));
+        }
+        Reason::OutOfRange(i) => {
+            let _ = write!(out, "out_of_range:{}", input_name(i));
+        }
+        other => out.push_str(&reason_text(other)),
+    }
+}
+
+/// Schema name of the CDR verdict (ROS 2 `poise/msg/Verdict`).
+pub const VERDICT_CDR: &str = "poise/msg/Verdict";
+
+/// How verdicts are encoded in the output MCAP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum VerdictEncoding {
+    /// ROS 2 CDR, `poise/msg/Verdict` (compact binary; Foxglove and `mcap-ros2-support`
+    /// decode it).
+    #[default]
+    Cdr,
+    /// JSON, `poise.Verdict` (readable with any JSON parser).
+    Json,
+}
+
+impl VerdictEncoding {
+    /// The MCAP (schema name, schema encoding, schema text, message encoding).
+    #[must_use]
+    pub fn channel(self) -> (&'static str, &'static str, &'static str, &'static str) {
+        match self {
+            Self::Cdr => (VERDICT_CDR, "ros2msg", VERDICT_ROS2MSG, "cdr"),
+            Self::Json => (crate::schema::VERDICT, "jsonschema", VERDICT_SCHEMA, "json"),
+        }
+    }
+}
+
+/// Why a verdict message could not be decoded.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum DecodeError {
+    /// A CDR verdict did not decode.
+    Cdr(crate::cdr::CdrError),
+    /// A JSON verdict did not decode.
+    Json(serde_json::Error),
+    /// The message encoding is neither `cdr` nor `json`.
+    Encoding,
+}
+
+impl std::fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Cdr(e) => write!(f, "CDR verdict: {e}"),
+            Self::Json(e) => write!(f, "JSON verdict: {e}"),
+            Self::Encoding => f.write_str("verdicts are `cdr` or `json` encoded"),
+        }
+    }
+}
+
+impl std::error::Error for DecodeError {}
+
+/// Whether a channel of this schema name carries verdicts (either encoding).
+#[must_use]
+pub fn is_verdict_schema(schema_name: &str) -> bool {
+    schema_name == VERDICT_CDR || schema_name == crate::schema::VERDICT
+}
+
+/// Decodes one verdict message of a channel with `message_encoding` (`cdr` or `json`),
+/// borrowing its strings from `data`.
+///
+/// # Errors
+/// A [`DecodeError`] naming the encoding and what is wrong.
+pub fn decode<'a>(message_encoding: &str, data: &'a [u8]) -> Result<VerdictMsg<'a>, DecodeError> {
+    match message_encoding {
+        "cdr" => decode_cdr(data).map_err(DecodeError::Cdr),
+        "json" => serde_json::from_slice(data).map_err(DecodeError::Json),
+        _ => Err(DecodeError::Encoding),
     }
 }
 
@@ -246,3 +348,6 @@ pub const VERDICT_SCHEMA: &str = r##"{
   }
 }
 "##;
+
+#[cfg(test)]
+mod tests;

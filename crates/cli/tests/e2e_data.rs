@@ -1,11 +1,49 @@
 //! End to end on every recording in `../shared/data/`: import → assess; one verdict per
-//! sample; the output opens with poise and with the Python `mcap` package; CSV and MCAP
-//! verdicts agree.
+//! sample; the output opens with poise and with the Python `mcap` package (and its CDR
+//! verdicts decode with `mcap-ros2-support` when installed); CSV and MCAP verdicts agree,
+//! for CDR verdicts (the default) on every file and JSON verdicts on the first.
 
 mod common;
 
 use common::*;
-use poise_cli::verdict::VerdictMsg;
+use poise_cli::verdict::{VERDICT_CDR, VerdictMsg, decode};
+
+/// A verdict of either encoding, by its channel's schema.
+fn verdict(m: &Msg) -> VerdictMsg<'_> {
+    let enc = if m.schema == VERDICT_CDR {
+        "cdr"
+    } else {
+        "json"
+    };
+    decode(enc, &m.data).expect("verdict decodes")
+}
+
+/// Python script: count the verdicts and sum their finite XCoM margins, decoding CDR with
+/// mcap-ros2-support (exit 3 when it is not installed) and JSON with `json`.
+const PY_VERDICTS: &str = r#"
+import sys, json, math
+from mcap.reader import make_reader
+try:
+    from mcap_ros2.decoder import DecoderFactory
+    factories = [DecoderFactory()]
+except ImportError:
+    factories = []
+n, total, cdr = 0, 0.0, False
+with open(sys.argv[1], 'rb') as f:
+    r = make_reader(f, decoder_factories=factories)
+    for schema, channel, message in r.iter_messages(topics=['/poise/verdict']):
+        n += 1
+        if channel.message_encoding == 'cdr':
+            cdr = True
+            if not factories:
+                continue
+            x = factories[0].decoder_for('cdr', schema)(message.data).xcom_margin
+        else:
+            x = json.loads(message.data)['xcom_margin']
+        if x is not None and math.isfinite(x):
+            total += x
+print(n, repr(total) if (factories or not cdr) else 'nodecoder')
+"#;
 
 #[test]
 fn every_recording_imports_and_assesses_one_verdict_per_sample() {
@@ -26,8 +64,9 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
             "SKIPPED (python part): `python3 -c \"import mcap\"` fails; CI needs `pip install mcap` (or POISE_PYTHON=<venv python>)"
         );
     }
-    for f in &files {
+    for (k, f) in files.iter().enumerate() {
         let stem = f.file_stem().and_then(|s| s.to_str()).expect("name");
+        let encoding = if k == 0 { "json" } else { "cdr" };
         let log = dir.join(format!("{stem}.mcap"));
         let out = dir.join(format!("{stem}.verdicts.mcap"));
         let csv = dir.join(format!("{stem}.csv"));
@@ -45,6 +84,8 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
             out.to_str().expect("utf8"),
             "--csv",
             csv.to_str().expect("utf8"),
+            "--verdict-encoding",
+            encoding,
         ]);
         assert_eq!(o.status.code(), Some(0), "assess {stem}: {}", stderr(&o));
 
@@ -59,6 +100,12 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
         );
         let verdicts = on(&output, "/poise/verdict");
         assert_eq!(verdicts.len(), samples, "{stem}: one verdict per sample");
+        let want = if encoding == "cdr" {
+            VERDICT_CDR
+        } else {
+            "poise.Verdict"
+        };
+        assert!(verdicts.iter().all(|m| m.schema == want), "{stem}: {want}");
         // Same log times, in order.
         for (v, s) in verdicts.iter().zip(on(&input, "/markers")) {
             assert_eq!(
@@ -76,7 +123,7 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
         let rows: Vec<&str> = text.lines().skip(1).collect();
         assert_eq!(rows.len(), samples, "{stem}: CSV rows");
         for (row, m) in rows.iter().zip(&verdicts) {
-            let v: VerdictMsg<'_> = serde_json::from_slice(&m.data).expect("verdict json");
+            let v = verdict(m);
             let cells: Vec<&str> = row.split(',').collect();
             assert_eq!(cells[0], m.log_time.to_string());
             assert_eq!(cells[3], v.class, "{stem}: class at {}", m.log_time);
@@ -93,26 +140,43 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
                 "{stem}: xcom_margin at {}",
                 m.log_time
             );
-            assert_eq!(
-                parse(cells[11]),
-                v.com_margin,
-                "{stem}: com_margin at {}",
-                m.log_time
-            );
+            for (col, field, x) in [
+                (11, "com_margin", v.com_margin),
+                (13, "capture_margin", v.capture_margin),
+                (16, "zmp_margin", v.zmp_margin),
+                (19, "cop_margin", v.cop_margin),
+            ] {
+                assert_eq!(parse(cells[col]), x, "{stem}: {field} at {}", m.log_time);
+            }
         }
+        let xcom_sum: f64 = verdicts.iter().filter_map(|m| verdict(m).xcom_margin).sum();
 
         if let Some(py) = &py {
-            let script = "import sys\nfrom mcap.reader import make_reader\nn=0\nwith open(sys.argv[1],'rb') as f:\n  for s,c,m in make_reader(f).iter_messages(topics=['/poise/verdict']): n+=1\nprint(n)";
             let o = std::process::Command::new(py)
-                .args(["-c", script, out.to_str().expect("utf8")])
+                .args(["-c", PY_VERDICTS, out.to_str().expect("utf8")])
                 .output()
                 .expect("python");
             assert!(o.status.success(), "python mcap on {stem}: {}", stderr(&o));
+            let text = String::from_utf8_lossy(&o.stdout);
+            let mut words = text.split_whitespace();
             assert_eq!(
-                String::from_utf8_lossy(&o.stdout).trim(),
-                samples.to_string(),
+                words.next(),
+                Some(samples.to_string().as_str()),
                 "{stem}: python count"
             );
+            match words.next() {
+                Some("nodecoder") => println!(
+                    "SKIPPED (python CDR decode of {stem}): `pip install mcap-ros2-support` for it"
+                ),
+                Some(sum) => {
+                    let sum: f64 = sum.parse().expect("python sum");
+                    assert!(
+                        (sum - xcom_sum).abs() <= 1e-9 * xcom_sum.abs().max(1.0),
+                        "{stem}: python decodes xcom margins summing to {sum}, poise {xcom_sum}"
+                    );
+                }
+                None => panic!("{stem}: python printed {text}"),
+            }
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

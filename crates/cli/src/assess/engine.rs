@@ -35,6 +35,9 @@ pub trait Sink {
     fn event(&mut self, e: &GaitEvent) -> anyhow::Result<()>;
     /// A channel was declared (for naming the source of verdicts).
     fn channel(&mut self, _id: u16, _topic: &str) {}
+    /// The subject being assessed: at the start, and again when the log's `/subject`
+    /// message replaces it (before the first sample).
+    fn subject(&mut self, _subject: &Subject) {}
 }
 
 /// How to read markers and whom they belong to.

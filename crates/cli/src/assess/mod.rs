@@ -3,10 +3,12 @@
 //! ```text
 //! read_mcap (sans-IO) ─▶ Run (Visitor: classify channels, decode, group, join plates)
 //!   ─▶ Engine (MarkerFrontEnd + Assessor, delay queue) ─▶ Outputs (MCAP, CSV, summary)
+//!                                  verdict CDR/JSON, scene (geometry: BoS, support polygon)
 //! ```
 
 pub mod decode;
 pub mod engine;
+pub mod geometry;
 pub mod output;
 pub mod run;
 pub mod scene;
@@ -15,7 +17,10 @@ pub mod summary;
 use std::io::Read;
 
 pub use engine::{Engine, EngineSettings, Sink};
-pub use output::{CSV_HEADER, EVENT_TOPIC, Outputs, SCENE_TOPIC, VERDICT_TOPIC};
+pub use output::{
+    CSV_HEADER, DEFAULT_SCENE_RATE, EVENT_TOPIC, OutputSettings, OutputSettingsError, Outputs,
+    SCENE_TOPIC, VERDICT_TOPIC,
+};
 pub use run::Run;
 pub use summary::Summary;
 

@@ -1,19 +1,23 @@
-//! The outputs of `poise assess`: verdict MCAP (with Foxglove scene entities and the
-//! detected gait events), CSV, and the summary counts. Files are written through a
-//! temporary name and renamed only when complete.
+//! The outputs of `poise assess`: verdict MCAP (verdicts in CDR or JSON, Foxglove scene
+//! entities at a set rate, the detected gait events), CSV, and the summary counts. Files
+//! are written through a temporary name and renamed only when complete. The per-sample
+//! path reuses its buffers: after the first samples it does not allocate.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-use poise::{GaitEvent, Sample, Verdict};
+use poise::{GaitEvent, Sample, Subject, Verdict};
 
 use super::engine::Sink;
-use super::scene;
+use super::scene::{self, SceneWriter};
 use super::summary::Summary;
+use crate::cdr::CdrWriter;
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
 use crate::schema::{self, GaitEventMsg, Time};
-use crate::verdict::{VerdictMsg, class_name, phase_name, reason_text};
+use crate::verdict::{
+    VerdictEncoding, VerdictMsg, class_name, encode_cdr, phase_name, write_json, write_reason,
+};
 
 /// Topic of the verdicts.
 pub const VERDICT_TOPIC: &str = "/poise/verdict";
@@ -22,10 +26,74 @@ pub const SCENE_TOPIC: &str = "/poise/scene";
 /// Topic of the gait events detected by the core.
 pub const EVENT_TOPIC: &str = "/poise/events";
 
+/// Default scene rate, updates per second of log time: smooth in Foxglove's 3-D panel,
+/// a few percent of a 1 kHz log's messages.
+pub const DEFAULT_SCENE_RATE: f64 = 30.0;
+
+/// How the verdict MCAP is written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutputSettings {
+    /// Chunk compression. Default LZ4 (fast; zstd is smaller and slower).
+    pub compression: Compression,
+    /// Compression level, 0 for the library's default (LZ4 ignores it below 3).
+    pub compression_level: u32,
+    /// Verdict encoding. Default CDR (`poise/msg/Verdict`).
+    pub verdict_encoding: VerdictEncoding,
+    /// Scene updates per second of log time, Hz; 0 writes one with every verdict; `None`
+    /// writes no scene channel. Default [`DEFAULT_SCENE_RATE`]. A scene is written with
+    /// the first verdict and then with the first verdict at least 1/rate after the last.
+    pub scene_rate: Option<f64>,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self {
+            compression: Compression::Lz4,
+            compression_level: 0,
+            verdict_encoding: VerdictEncoding::Cdr,
+            scene_rate: Some(DEFAULT_SCENE_RATE),
+        }
+    }
+}
+
+/// An invalid output setting: which field and why.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OutputSettingsError {
+    /// The field.
+    pub field: &'static str,
+    /// What is wrong.
+    pub reason: &'static str,
+}
+
+impl std::fmt::Display for OutputSettingsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.field, self.reason)
+    }
+}
+
+impl std::error::Error for OutputSettingsError {}
+
+impl OutputSettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// `scene_rate` negative or not finite.
+    pub fn validate(&self) -> Result<(), OutputSettingsError> {
+        match self.scene_rate {
+            Some(r) if !(r.is_finite() && r >= 0.0) => Err(OutputSettingsError {
+                field: "scene_rate",
+                reason: "must be finite and >= 0 Hz",
+            }),
+            _ => Ok(()),
+        }
+    }
+}
+
 struct McapSink {
     out: McapOut,
+    encoding: VerdictEncoding,
     verdict: u16,
-    scene: u16,
+    scene: Option<u16>,
     events: u16,
     scene_period_ns: u64,
     next_scene_ns: u64,
@@ -35,6 +103,15 @@ struct McapSink {
 pub const CSV_HEADER: &str = "log_time_ns,t,source,class,reason,phase,com_x,com_y,com_z,xcom_x,xcom_y,com_margin,xcom_margin,\
 capture_margin,zmp_x,zmp_y,zmp_margin,cop_x,cop_y,cop_margin,mos_ml_left,mos_ml_right,step_length_required,landing_margin,potential_energy";
 
+/// Reused per-sample buffers.
+#[derive(Default)]
+struct Buffers {
+    bytes: Vec<u8>,
+    cdr: CdrWriter,
+    reason: String,
+    scene: SceneWriter,
+}
+
 /// Verdict outputs.
 pub struct Outputs {
     mcap: Option<McapSink>,
@@ -43,7 +120,9 @@ pub struct Outputs {
     pub topics: Vec<String>,
     /// The counts.
     pub summary: Summary,
-    buf: Vec<u8>,
+    /// The subject being assessed (d_h and foot geometry of the scene outlines).
+    pub subject: Subject,
+    buf: Buffers,
 }
 
 impl std::fmt::Debug for Outputs {
@@ -55,35 +134,43 @@ impl std::fmt::Debug for Outputs {
 }
 
 impl Outputs {
-    /// Opens the requested outputs. `scene_hz` limits scene updates (0: none).
+    /// Opens the requested outputs.
     ///
     /// # Errors
-    /// When an output cannot be created.
+    /// Invalid settings, or an output that cannot be created.
     pub fn create(
         mcap: Option<&Path>,
         csv: Option<&Path>,
-        compression: Compression,
-        scene_hz: f64,
+        settings: &OutputSettings,
     ) -> anyhow::Result<Self> {
+        settings.validate()?;
         let mcap = match mcap {
             Some(p) => {
-                let mut out = McapOut::create(p, compression)?;
-                let verdict =
-                    out.json_channel(VERDICT_TOPIC, schema::VERDICT, schema::VERDICT_SCHEMA)?;
-                let scene = out.json_channel(
-                    SCENE_TOPIC,
-                    schema::SCENE_UPDATE,
-                    scene::SCENE_UPDATE_SCHEMA,
+                let mut out = McapOut::create_with_level(
+                    p,
+                    settings.compression,
+                    settings.compression_level,
                 )?;
+                let (name, schema_enc, schema_text, enc) = settings.verdict_encoding.channel();
+                let verdict =
+                    out.channel(VERDICT_TOPIC, name, schema_enc, schema_text.as_bytes(), enc)?;
+                let scene = match settings.scene_rate {
+                    Some(_) => Some(out.json_channel(
+                        SCENE_TOPIC,
+                        schema::SCENE_UPDATE,
+                        scene::SCENE_UPDATE_SCHEMA,
+                    )?),
+                    None => None,
+                };
                 let events =
                     out.json_channel(EVENT_TOPIC, schema::GAIT_EVENT, schema::EVENT_SCHEMA)?;
-                let scene_period_ns = if scene_hz > 0.0 {
-                    (1e9 / scene_hz) as u64
-                } else {
-                    u64::MAX
+                let scene_period_ns = match settings.scene_rate {
+                    Some(r) if r > 0.0 => (1e9 / r) as u64,
+                    _ => 0,
                 };
                 Some(McapSink {
                     out,
+                    encoding: settings.verdict_encoding,
                     verdict,
                     scene,
                     events,
@@ -101,12 +188,15 @@ impl Outputs {
             }
             None => None,
         };
+        let mut buf = Buffers::default();
+        buf.bytes.reserve(4096);
         Ok(Self {
             mcap,
             csv,
             topics: Vec::new(),
             summary: Summary::default(),
-            buf: Vec::with_capacity(2048),
+            subject: Subject::default(),
+            buf,
         })
     }
 
@@ -143,24 +233,41 @@ impl Sink for Outputs {
         sample: Option<&Sample>,
         note: Option<&str>,
     ) -> anyhow::Result<()> {
-        let reason = note.map_or_else(|| reason_text(v.reason), std::borrow::Cow::Borrowed);
-        self.summary.verdict(log_ns, v, &reason);
+        let b = &mut self.buf;
+        match note {
+            Some(n) => {
+                b.reason.clear();
+                b.reason.push_str(n);
+            }
+            None => write_reason(v.reason, &mut b.reason),
+        }
+        let reason = b.reason.as_str();
+        self.summary.verdict(log_ns, v, reason);
         let source = self
             .topics
             .get(usize::from(channel))
             .map_or("", String::as_str);
         if let Some(m) = self.mcap.as_mut() {
-            self.buf.clear();
-            serde_json::to_writer(
-                &mut self.buf,
-                &VerdictMsg::new(log_ns, source, v, sample, note),
-            )?;
-            m.out.write(m.verdict, log_ns, &self.buf)?;
-            if log_ns >= m.next_scene_ns {
+            let msg = VerdictMsg::new(log_ns, source, v, sample, Some(reason));
+            match m.encoding {
+                VerdictEncoding::Cdr => {
+                    encode_cdr(&msg, &mut b.cdr);
+                    m.out.write(m.verdict, log_ns, b.cdr.bytes())?;
+                }
+                VerdictEncoding::Json => {
+                    b.bytes.clear();
+                    write_json(&msg, &mut b.bytes);
+                    m.out.write(m.verdict, log_ns, &b.bytes)?;
+                }
+            }
+            if let Some(ch) = m.scene
+                && log_ns >= m.next_scene_ns
+            {
                 m.next_scene_ns = log_ns.saturating_add(m.scene_period_ns);
-                self.buf.clear();
-                serde_json::to_writer(&mut self.buf, &scene::update(log_ns, v, sample))?;
-                m.out.write(m.scene, log_ns, &self.buf)?;
+                b.bytes.clear();
+                b.scene
+                    .write(log_ns, v, sample, &self.subject, &mut b.bytes)?;
+                m.out.write(ch, log_ns, &b.bytes)?;
             }
         }
         if let Some((_, w)) = self.csv.as_mut() {
@@ -172,7 +279,7 @@ impl Sink for Outputs {
                 ",{},{},{},{}",
                 csv_text(source),
                 class_name(v.class),
-                csv_text(&reason),
+                csv_text(reason),
                 phase_name(v.phase)
             )?;
             for x in [
@@ -201,6 +308,10 @@ impl Sink for Outputs {
             w.write_all(b"\n")?;
         }
         Ok(())
+    }
+
+    fn subject(&mut self, s: &Subject) {
+        self.subject = *s;
     }
 
     fn channel(&mut self, id: u16, topic: &str) {

@@ -61,7 +61,8 @@ impl<S: Sink> std::fmt::Debug for Run<S> {
 
 impl<S: Sink> Run<S> {
     /// A new run.
-    pub fn new(engine: Engine, sink: S) -> Self {
+    pub fn new(engine: Engine, mut sink: S) -> Self {
+        sink.subject(&engine.settings().subject);
         Self {
             schemas: HashMap::new(),
             channels: HashMap::new(),
@@ -350,6 +351,7 @@ impl<S: Sink> Visitor for Run<S> {
                         foot_length: None,
                     };
                     self.engine.set_subject(&rec)?;
+                    self.sink.subject(&self.engine.settings().subject);
                     self.subject_used = Some(info);
                 }
             }

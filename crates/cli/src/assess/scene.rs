@@ -1,14 +1,28 @@
-//! `foxglove.SceneUpdate` entities for the 3-D panel: CoM (at height and on the ground),
-//! XCoM, ZMP, measured CoP, saddle point, the feet's extrapolated CoPs joined by a line,
-//! and the required step target. Colours follow the verdict class.
+//! `foxglove.SceneUpdate` entities for the 3-D panel, three per update:
+//! - `poise`: CoM (at height and on the ground), XCoM, ZMP, measured CoP, saddle point,
+//!   the feet's extrapolated CoPs joined by a line, and the required step target;
+//! - `poise/bos`: the BoS outline of eq. 9 on the ground (a closed line strip, in the
+//!   class colour);
+//! - `poise/support`: the support polygon, the convex hull of the loaded feet (orange).
 //!
-//! The BoS outline and the support polygon are not drawn yet: their geometry belongs to
-//! the core, which does not expose an outline (see the report to the lead).
+//! An entity with nothing to draw (invalid input, feet together) is sent empty, so the
+//! previous outline does not linger. Buffers are reused: writing an update does not
+//! allocate once they have grown.
 
-use poise::{Sample, Verdict, VerdictClass};
+use nalgebra::Vector2;
+use poise::saddle::BaseOfSupport;
+use poise::{Sample, Subject, Verdict, VerdictClass};
 use serde::Serialize;
 
+use super::geometry::{bos_outline, saddle_frame, support_polygon};
 use crate::schema::Time;
+
+/// Entity id of the points (CoM, XCoM, ZMP, CoP, saddle point, feet, step target).
+pub const POINTS_ENTITY: &str = "poise";
+/// Entity id of the BoS outline.
+pub const BOS_ENTITY: &str = "poise/bos";
+/// Entity id of the support polygon.
+pub const SUPPORT_ENTITY: &str = "poise/support";
 
 /// The subset of Foxglove's `foxglove.SceneUpdate` JSON Schema that poise writes
 /// (spheres and line strips; the other primitive arrays are present and empty).
@@ -76,6 +90,16 @@ struct Xyz {
     z: f64,
 }
 
+impl Xyz {
+    fn ground(p: Vector2<f64>) -> Self {
+        Self {
+            x: p.x,
+            y: p.y,
+            z: 0.0,
+        }
+    }
+}
+
 #[derive(Serialize, Clone, Copy)]
 struct Quat {
     x: f64,
@@ -98,13 +122,13 @@ struct SpherePrim {
 }
 
 #[derive(Serialize)]
-struct LinePrim {
+struct LinePrim<'a> {
     #[serde(rename = "type")]
     kind: u8,
     pose: Pose,
     thickness: f64,
     scale_invariant: bool,
-    points: Vec<Xyz>,
+    points: &'a [Xyz],
     color: Rgba,
     colors: [Rgba; 0],
     indices: [u32; 0],
@@ -117,7 +141,7 @@ struct KeyValue {
 }
 
 #[derive(Serialize)]
-struct Entity {
+struct Entity<'a> {
     timestamp: Time,
     frame_id: &'static str,
     id: &'static str,
@@ -130,15 +154,14 @@ struct Entity {
     triangles: [u8; 0],
     texts: [u8; 0],
     models: [u8; 0],
-    spheres: Vec<SpherePrim>,
-    lines: Vec<LinePrim>,
+    spheres: &'a [SpherePrim],
+    lines: &'a [LinePrim<'a>],
 }
 
-/// One `foxglove.SceneUpdate` message.
 #[derive(Serialize)]
-pub struct SceneUpdate {
+struct SceneUpdate<'a> {
     deletions: [u8; 0],
-    entities: [Entity; 1],
+    entities: [Entity<'a>; 3],
 }
 
 const IDENTITY: Pose = Pose {
@@ -154,6 +177,9 @@ const IDENTITY: Pose = Pose {
         w: 1.0,
     },
 };
+
+/// Orange of the support polygon (and of the ZMP).
+const SUPPORT_RGB: [f64; 3] = [0.95, 0.45, 0.0];
 
 fn rgba(rgb: [f64; 3], a: f64) -> Rgba {
     Rgba {
@@ -179,56 +205,104 @@ fn sphere(p: [f64; 3], d: f64, rgb: [f64; 3]) -> Option<SpherePrim> {
     })
 }
 
-/// The scene of one verdict.
-#[must_use]
-pub fn update(log_ns: u64, v: &Verdict, sample: Option<&Sample>) -> SceneUpdate {
-    let rgb = class_rgb(v.class);
-    let ground = |p: [f64; 2]| [p[0], p[1], 0.0];
-    let mut spheres = Vec::with_capacity(10);
-    let mut lines = Vec::new();
-    if let Some(s) = sample {
-        spheres.extend(sphere([s.com.x, s.com.y, s.com.z], 0.06, rgb));
-        spheres.extend(sphere([s.com.x, s.com.y, 0.0], 0.03, rgb));
-        let feet = s.feet.map(|f| [f.cop.x, f.cop.y, 0.0]);
-        for p in &feet {
-            spheres.extend(sphere(*p, 0.03, [0.2, 0.2, 0.2]));
-        }
-        if feet.iter().flatten().all(|c| c.is_finite()) {
-            lines.push(LinePrim {
-                kind: 0,
-                pose: IDENTITY,
-                thickness: 0.01,
-                scale_invariant: false,
-                points: feet
-                    .iter()
-                    .map(|p| Xyz {
-                        x: p[0],
-                        y: p[1],
-                        z: 0.0,
-                    })
-                    .collect(),
-                color: rgba([0.2, 0.2, 0.2], 0.8),
-                colors: [],
-                indices: [],
-            });
-        }
+fn line(points: &[Xyz], thickness: f64, color: Rgba) -> LinePrim<'_> {
+    LinePrim {
+        kind: 0,
+        pose: IDENTITY,
+        thickness,
+        scale_invariant: false,
+        points,
+        color,
+        colors: [],
+        indices: [],
     }
-    spheres.extend(sphere(ground(v.xcom), 0.05, [0.55, 0.1, 0.6]));
-    spheres.extend(sphere(ground(v.zmp), 0.03, [0.95, 0.45, 0.0]));
-    spheres.extend(sphere(ground(v.cop), 0.03, [0.0, 0.0, 0.0]));
-    spheres.extend(sphere(ground(v.saddle_point), 0.025, [1.0, 1.0, 1.0]));
-    spheres.extend(sphere(ground(v.step_target), 0.04, [0.84, 0.15, 0.16]));
-    SceneUpdate {
-        deletions: [],
-        entities: [Entity {
+}
+
+/// Writes `foxglove.SceneUpdate` messages into reused buffers.
+#[derive(Default)]
+pub struct SceneWriter {
+    spheres: Vec<SpherePrim>,
+    feet: Vec<Xyz>,
+    bos: Vec<Xyz>,
+    support: Vec<Xyz>,
+    outline: Vec<Vector2<f64>>,
+}
+
+impl std::fmt::Debug for SceneWriter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneWriter").finish_non_exhaustive()
+    }
+}
+
+impl SceneWriter {
+    /// Appends the JSON scene of one verdict to `out`. `subject` gives d_h (the BoS
+    /// half-depth, eq. 9) and the foot geometry of the support polygon.
+    ///
+    /// # Errors
+    /// A serialisation error (not expected: every field is plain data).
+    pub fn write(
+        &mut self,
+        log_ns: u64,
+        v: &Verdict,
+        sample: Option<&Sample>,
+        subject: &Subject,
+        out: &mut Vec<u8>,
+    ) -> serde_json::Result<()> {
+        let rgb = class_rgb(v.class);
+        let ground = |p: [f64; 2]| [p[0], p[1], 0.0];
+        self.spheres.clear();
+        self.feet.clear();
+        self.bos.clear();
+        self.support.clear();
+        if let Some(s) = sample {
+            self.spheres
+                .extend(sphere([s.com.x, s.com.y, s.com.z], 0.06, rgb));
+            self.spheres
+                .extend(sphere([s.com.x, s.com.y, 0.0], 0.03, rgb));
+            let feet = s.feet.map(|f| [f.cop.x, f.cop.y, 0.0]);
+            for p in &feet {
+                self.spheres.extend(sphere(*p, 0.03, [0.2, 0.2, 0.2]));
+            }
+            if feet.iter().flatten().all(|c| c.is_finite()) {
+                self.feet
+                    .extend(feet.iter().map(|p| Xyz::ground(Vector2::new(p[0], p[1]))));
+            }
+            if let Some(frame) = saddle_frame(v, s) {
+                self.outline.clear();
+                bos_outline(
+                    &frame,
+                    &BaseOfSupport::new(&frame, subject.heel_to_cop),
+                    &mut self.outline,
+                );
+                self.bos
+                    .extend(self.outline.iter().map(|p| Xyz::ground(*p)));
+            }
+            if let Some(poly) = support_polygon(s, subject) {
+                let vs = poly.vertices();
+                self.support
+                    .extend(vs.iter().chain(vs.first()).map(|p| Xyz::ground(*p)));
+            }
+        }
+        self.spheres
+            .extend(sphere(ground(v.xcom), 0.05, [0.55, 0.1, 0.6]));
+        self.spheres
+            .extend(sphere(ground(v.zmp), 0.03, SUPPORT_RGB));
+        self.spheres
+            .extend(sphere(ground(v.cop), 0.03, [0.0, 0.0, 0.0]));
+        self.spheres
+            .extend(sphere(ground(v.saddle_point), 0.025, [1.0, 1.0, 1.0]));
+        self.spheres
+            .extend(sphere(ground(v.step_target), 0.04, [0.84, 0.15, 0.16]));
+        let class = crate::verdict::class_name(v.class);
+        let entity = |id, spheres, lines| Entity {
             timestamp: Time::from_nanos(log_ns),
             frame_id: "world",
-            id: "poise",
+            id,
             lifetime: Time::default(),
             frame_locked: false,
             metadata: [KeyValue {
                 key: "class",
-                value: crate::verdict::class_name(v.class),
+                value: class,
             }],
             arrows: [],
             cubes: [],
@@ -238,6 +312,27 @@ pub fn update(log_ns: u64, v: &Verdict, sample: Option<&Sample>) -> SceneUpdate 
             models: [],
             spheres,
             lines,
-        }],
+        };
+        let feet = [line(&self.feet, 0.01, rgba([0.2, 0.2, 0.2], 0.8))];
+        let bos = [line(&self.bos, 0.012, rgba(rgb, 0.9))];
+        let support = [line(&self.support, 0.008, rgba(SUPPORT_RGB, 0.9))];
+        let some = |l: &[LinePrim<'_>], pts: &[Xyz]| if pts.is_empty() { 0 } else { l.len() };
+        let update = SceneUpdate {
+            deletions: [],
+            entities: [
+                entity(
+                    POINTS_ENTITY,
+                    &self.spheres,
+                    &feet[..some(&feet, &self.feet)],
+                ),
+                entity(BOS_ENTITY, &[], &bos[..some(&bos, &self.bos)]),
+                entity(
+                    SUPPORT_ENTITY,
+                    &[],
+                    &support[..some(&support, &self.support)],
+                ),
+            ],
+        };
+        serde_json::to_writer(out, &update)
     }
 }

@@ -80,10 +80,13 @@ impl Summary {
         self.min_capture.add(v.capture_margin, log_ns);
         self.min_cop.add(v.cop_margin, log_ns);
         if v.class == VerdictClass::InvalidInput {
-            self.invalid
-                .entry(reason.to_owned())
-                .and_modify(|e| e.0 += 1)
-                .or_insert((1, log_ns));
+            // Look up before inserting: a known reason costs no allocation.
+            match self.invalid.get_mut(reason) {
+                Some(e) => e.0 += 1,
+                None => {
+                    self.invalid.insert(reason.to_owned(), (1, log_ns));
+                }
+            }
         }
     }
 

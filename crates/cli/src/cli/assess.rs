@@ -8,16 +8,20 @@ use poise::{AssessorSettings, FrontEndSettings, Preset, Role, Subject, SubjectRe
 use serde::Deserialize;
 
 use super::{EXIT_DAMAGED, EXIT_NOTHING_ASSESSABLE, EXIT_OK};
-use crate::assess::{Engine, EngineSettings, Outputs, assess_stream};
+use crate::assess::{
+    DEFAULT_SCENE_RATE, Engine, EngineSettings, OutputSettings, Outputs, assess_stream,
+};
 use crate::mcap_io::{Compression, ReadEnd};
 use crate::schema::Time;
+use crate::verdict::VerdictEncoding;
 
 /// Arguments of `poise assess`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct AssessArgs {
     /// Input MCAP log (`-` for standard input).
     pub input: PathBuf,
-    /// Verdict MCAP output (poise.Verdict, foxglove.SceneUpdate, detected gait events).
+    /// Verdict MCAP output: one verdict per sample (poise/msg/Verdict CDR, or poise.Verdict
+    /// JSON with --verdict-encoding json), foxglove.SceneUpdate, detected gait events.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Verdict CSV output.
@@ -32,12 +36,24 @@ pub struct AssessArgs {
     /// TOML file (`preset = "..."` and a [roles] table, e.g. `left_heel = "LHEE"`).
     #[arg(long, default_value = "any")]
     pub markers: String,
-    /// Foxglove scene updates per second of log time (0: none).
-    #[arg(long, default_value_t = 30.0)]
-    pub scene_hz: f64,
-    /// Chunk compression of the output MCAP (lz4: fast; zstd: about half the size).
+    /// Verdict encoding in the output MCAP: cdr (ROS 2 poise/msg/Verdict, ~400 bytes, what
+    /// Foxglove and mcap-ros2-support decode) or json (poise.Verdict, ~1 KB).
+    #[arg(long, value_enum, default_value_t = VerdictEncoding::Cdr)]
+    pub verdict_encoding: VerdictEncoding,
+    /// Foxglove scene updates (CoM, XCoM, ZMP, BoS outline, support polygon) per second of
+    /// log time, Hz; 0 = one with every verdict. Verdicts are always one per sample.
+    #[arg(long, value_name = "HZ", default_value_t = DEFAULT_SCENE_RATE)]
+    pub scene_rate: f64,
+    /// No Foxglove scene channel at all.
+    #[arg(long)]
+    pub no_scene: bool,
+    /// Chunk compression of the output MCAP (lz4: fast; zstd: about half the size, slower;
+    /// none: fastest, largest).
     #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
+    /// Compression level (0: the library's default; zstd 1-22, lz4 3-12 = high-compression mode).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub compression_level: u32,
     /// No progress bar and no summary table.
     #[arg(short, long)]
     pub quiet: bool,
@@ -145,6 +161,17 @@ pub fn engine_settings(args: &AssessArgs) -> anyhow::Result<(EngineSettings, boo
     Ok((settings, args.subject.is_some()))
 }
 
+/// Output settings from the arguments.
+#[must_use]
+pub fn output_settings(args: &AssessArgs) -> OutputSettings {
+    OutputSettings {
+        compression: args.compression,
+        compression_level: args.compression_level,
+        verdict_encoding: args.verdict_encoding,
+        scene_rate: (!args.no_scene).then_some(args.scene_rate),
+    }
+}
+
 /// Runs `poise assess`; returns the exit code.
 ///
 /// # Errors
@@ -152,12 +179,11 @@ pub fn engine_settings(args: &AssessArgs) -> anyhow::Result<(EngineSettings, boo
 pub fn assess(args: &AssessArgs) -> anyhow::Result<u8> {
     let (settings, subject_given) = engine_settings(args)?;
     let engine = Engine::new(settings)?;
-    let outputs = Outputs::create(
-        args.output.as_deref(),
-        args.csv.as_deref(),
-        args.compression,
-        args.scene_hz,
-    )?;
+    let out_settings = output_settings(args);
+    out_settings
+        .validate()
+        .map_err(|e| anyhow::anyhow!("--scene-rate {}: {e}", args.scene_rate))?;
+    let outputs = Outputs::create(args.output.as_deref(), args.csv.as_deref(), &out_settings)?;
     let name = args.input.display().to_string();
     let (input, len): (Box<dyn std::io::Read>, u64) = if name == "-" {
         (Box::new(std::io::stdin().lock()), 0)

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::bail;
 
-pub use assess::{AssessArgs, assess, engine_settings, preset};
+pub use assess::{AssessArgs, assess, engine_settings, output_settings, preset};
 pub use generate::{GenerateArgs, PREVIEW, WALK_SCHEMA, generate};
 
 use crate::mcap_io::Compression;

@@ -110,6 +110,19 @@ impl McapOut {
     /// # Errors
     /// When the file cannot be created.
     pub fn create(target: &Path, compression: Compression) -> anyhow::Result<Self> {
+        Self::create_with_level(target, compression, 0)
+    }
+
+    /// [`McapOut::create`] with a compression level (0: the library's default; zstd 1–22,
+    /// LZ4 3–12 for its high-compression mode, slower).
+    ///
+    /// # Errors
+    /// When the file cannot be created.
+    pub fn create_with_level(
+        target: &Path,
+        compression: Compression,
+        level: u32,
+    ) -> anyhow::Result<Self> {
         let (file, w) = AtomicFile::create(target)?;
         let compression = match compression {
             Compression::None => None,
@@ -118,6 +131,7 @@ impl McapOut {
         };
         let writer = mcap::WriteOptions::new()
             .compression(compression)
+            .compression_level(level)
             .profile("")
             .library(concat!("poise-cli ", env!("CARGO_PKG_VERSION")))
             .create(w)

@@ -1,116 +1,26 @@
 //! `poise plot VERDICTS.mcap -o FIG.png|.svg`: three panels drawn from the verdicts —
-//! CoM and XCoM over the feet's extrapolated CoPs in the ground plane; XCoM and CoM
-//! margins over time on a band coloured by class; ZMP and measured-CoP margins to the
-//! support polygon over time. Nothing is computed here: every value is a verdict field.
+//! CoM and XCoM over the feet's extrapolated CoPs in the ground plane, with the BoS
+//! outline and the support polygon of a few instants (from the log's Foxglove scene);
+//! XCoM and CoM margins over time on a band coloured by class; ZMP and measured-CoP
+//! margins to the support polygon over time. Nothing is computed here: every value is a
+//! verdict field or a scene outline. Verdicts are read in either encoding (CDR or JSON).
 //!
 //! SVG text is left to the viewer; PNG text is rasterised with `ab_glyph` from a system
 //! TrueType font (DejaVu Sans or Liberation Sans), drawn without text if none is found.
 
+mod ground;
+mod read;
 pub mod text;
 
 use std::path::Path;
 
 use anyhow::{Context, bail};
-use mcap::records::{Channel, MessageHeader, SchemaHeader};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::mcap_io::{SkippedChunk, Visitor, read_mcap};
-use crate::verdict::VerdictMsg;
+use ground::ground_panel;
+pub use read::{Outlines, Series, read_series};
 use text::Label;
-
-/// The verdict fields a figure needs, one per sample.
-#[derive(Clone, Debug, Default)]
-pub struct Series {
-    /// Log time, s.
-    pub t: Vec<f64>,
-    /// Class index (into [`crate::verdict::CLASSES`]).
-    pub class: Vec<usize>,
-    /// CoM (x, y), m.
-    pub com: Vec<(f64, f64)>,
-    /// XCoM (x, y), m.
-    pub xcom: Vec<(f64, f64)>,
-    /// Left and right extrapolated CoPs, m.
-    pub feet: Vec<(f64, f64)>,
-    /// XCoM margin, m.
-    pub xcom_margin: Vec<f64>,
-    /// CoM margin, m.
-    pub com_margin: Vec<f64>,
-    /// ZMP margin, m.
-    pub zmp_margin: Vec<f64>,
-    /// Measured-CoP margin, m.
-    pub cop_margin: Vec<f64>,
-}
-
-#[derive(Default)]
-struct Collect {
-    schemas: std::collections::HashMap<u16, String>,
-    verdict_channels: std::collections::HashSet<u16>,
-    s: Series,
-}
-
-fn nan(x: Option<f64>) -> f64 {
-    x.unwrap_or(f64::NAN)
-}
-
-impl Visitor for Collect {
-    fn schema(&mut self, h: &SchemaHeader, _: &[u8]) {
-        self.schemas.insert(h.id, h.name.clone());
-    }
-    fn channel(&mut self, c: &Channel) {
-        if self
-            .schemas
-            .get(&c.schema_id)
-            .is_some_and(|s| s == crate::schema::VERDICT)
-        {
-            self.verdict_channels.insert(c.id);
-        }
-    }
-    fn message(&mut self, h: &MessageHeader, data: &[u8]) -> anyhow::Result<()> {
-        if !self.verdict_channels.contains(&h.channel_id) {
-            return Ok(());
-        }
-        let Ok(v) = serde_json::from_slice::<VerdictMsg<'_>>(data) else {
-            return Ok(());
-        };
-        let s = &mut self.s;
-        s.t.push(h.log_time as f64 * 1e-9);
-        s.class.push(
-            crate::verdict::CLASSES
-                .iter()
-                .position(|c| crate::verdict::class_name(*c) == v.class)
-                .unwrap_or(4),
-        );
-        s.com.push((nan(v.com[0]), nan(v.com[1])));
-        s.xcom.push((nan(v.xcom[0]), nan(v.xcom[1])));
-        for f in v.feet_cop {
-            s.feet.push((nan(f[0]), nan(f[1])));
-        }
-        s.xcom_margin.push(nan(v.xcom_margin));
-        s.com_margin.push(nan(v.com_margin));
-        s.zmp_margin.push(nan(v.zmp_margin));
-        s.cop_margin.push(nan(v.cop_margin));
-        Ok(())
-    }
-    fn chunk_skipped(&mut self, _: &SkippedChunk) {}
-}
-
-/// Reads the verdicts of a log.
-///
-/// # Errors
-/// When the file cannot be read or holds no `poise.Verdict` messages.
-pub fn read_series(path: &Path) -> anyhow::Result<Series> {
-    let f = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut c = Collect::default();
-    read_mcap(f, &mut c)?;
-    if c.s.t.is_empty() {
-        bail!(
-            "{}: no poise.Verdict messages (plot the output of `poise assess -o`)",
-            path.display()
-        );
-    }
-    Ok(c.s)
-}
 
 /// Figure size, pixels.
 pub const SIZE: (u32, u32) = (1400, 1000);
@@ -171,9 +81,9 @@ pub fn plot_file(input: &Path, output: &Path) -> anyhow::Result<()> {
 
 use image::ImageEncoder as _;
 
-type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
+pub(crate) type Res<T> = Result<T, Box<dyn std::error::Error + Send + Sync>>;
 
-fn class_color(i: usize) -> RGBColor {
+pub(crate) fn class_color(i: usize) -> RGBColor {
     let c = crate::assess::scene::class_rgb(crate::verdict::CLASSES[i.min(4)]);
     RGBColor(
         (c[0] * 255.0) as u8,
@@ -182,7 +92,7 @@ fn class_color(i: usize) -> RGBColor {
     )
 }
 
-fn range(vals: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+pub(crate) fn range(vals: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -221,7 +131,7 @@ where
     Ok(labels)
 }
 
-fn ticks<DB: DrawingBackend, X: Copy>(
+pub(crate) fn ticks<DB: DrawingBackend, X: Copy>(
     chart: &ChartContext<
         '_,
         DB,
@@ -241,68 +151,6 @@ fn ticks<DB: DrawingBackend, X: Copy>(
         out.push(Label::new(px - 58, py - 8, 15.0, format!("{y:+.3}")));
     }
     out
-}
-
-fn ground_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Series) -> Res<Vec<Label>>
-where
-    DB::ErrorType: 'static,
-{
-    let xs = s.com.iter().chain(&s.xcom).chain(&s.feet).map(|p| p.0);
-    let ys = s.com.iter().chain(&s.xcom).chain(&s.feet).map(|p| p.1);
-    let (xr, yr) = (range(xs, 0.05), range(ys, 0.05));
-    // Equal scales on both axes: widen the narrower range.
-    let (w, h) = area.dim_in_pixel();
-    let per_px = ((xr.1 - xr.0) / f64::from(w)).max((yr.1 - yr.0) / f64::from(h));
-    let cx = (xr.0 + xr.1) / 2.0;
-    let cy = (yr.0 + yr.1) / 2.0;
-    let xr = (
-        cx - per_px * f64::from(w) / 2.0,
-        cx + per_px * f64::from(w) / 2.0,
-    );
-    let yr = (
-        cy - per_px * f64::from(h) / 2.0,
-        cy + per_px * f64::from(h) / 2.0,
-    );
-    let mut chart = ChartBuilder::on(area).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .x_labels(6)
-        .y_labels(6)
-        .disable_x_axis()
-        .disable_y_axis()
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
-    chart.draw_series(
-        s.feet
-            .iter()
-            .filter(|p| p.0.is_finite())
-            .map(|p| Circle::new(*p, 2, RGBColor(120, 120, 120).filled())),
-    )?;
-    let path = |pts: &[(f64, f64)]| {
-        pts.iter()
-            .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect::<Vec<_>>()
-    };
-    chart.draw_series(LineSeries::new(
-        path(&s.com),
-        RGBColor(20, 20, 20).stroke_width(2),
-    ))?;
-    chart.draw_series(LineSeries::new(
-        path(&s.xcom),
-        RGBColor(140, 25, 150).stroke_width(2),
-    ))?;
-    let mut labels = ticks(&chart, xr, yr, ());
-    let (px, py) = chart.backend_coord(&(xr.0, yr.1));
-    labels.push(Label::new(
-        px,
-        py - 28,
-        19.0,
-        "Ground plane (m): CoM (black), XCoM (purple), foot CoPs (grey)".into(),
-    ));
-    let (px, py) = chart.backend_coord(&(xr.1, yr.0));
-    labels.push(Label::new(px - 160, py + 30, 16.0, "x forward (m)".into()));
-    Ok(labels)
 }
 
 fn class_band<DB: DrawingBackend>(

@@ -1,0 +1,129 @@
+//! Ground-plane geometry of one verdict for drawing: the BoS outline (Tiseo 2018 eq. 9,
+//! DESIGN §3) and the support polygon, built from the core's public types
+//! (`poise::saddle::{SaddleFrame, BaseOfSupport}`, `poise::zmp::ConvexPolygon`). Nothing
+//! here is judged: the verdict's margins are the core's; this only traces the borders
+//! they are measured to, so a viewer can see them.
+
+use nalgebra::Vector2;
+use poise::saddle::{BaseOfSupport, SaddleFrame};
+use poise::zmp::ConvexPolygon;
+use poise::{FootSample, Sample, Subject, Verdict};
+
+/// Points on each circular arc of the BoS outline (per half).
+pub const ARC_POINTS: usize = 16;
+
+/// Most vertices of a support polygon (two feet × five points, plus slack).
+pub const POLYGON_VERTICES: usize = 12;
+
+/// The saddle frame the core used for `v`, rebuilt from the verdict (s0, λ, D) and the
+/// sample's right extrapolated CoP p_R: t = (s0 − p_R)·u / D (eq. A.2–A.5). `None` when
+/// the verdict has no frame (invalid input, feet together).
+#[must_use]
+pub fn saddle_frame(v: &Verdict, s: &Sample) -> Option<SaddleFrame> {
+    let origin = Vector2::new(v.saddle_point[0], v.saddle_point[1]);
+    let (lambda, d) = (v.saddle_heading, v.cop_distance);
+    if !(origin.iter().all(|c| c.is_finite()) && lambda.is_finite() && d.is_finite() && d > 0.0) {
+        return None;
+    }
+    let x_axis = Vector2::new(lambda.cos(), lambda.sin());
+    // x̂ = (u_y, −u_x)  ⇒  u = (−x̂_y, x̂_x).
+    let y_axis = Vector2::new(-x_axis.y, x_axis.x);
+    let right = s.feet[1].cop.xy();
+    let t = (origin - right).dot(&y_axis) / d;
+    t.is_finite().then_some(SaddleFrame {
+        origin,
+        x_axis,
+        y_axis,
+        lambda,
+        cop_distance: d,
+        t,
+    })
+}
+
+/// Appends the closed BoS border of `bos` in TS (m) to `out` (first point repeated last):
+/// per half (left y_SS ≥ 0, then right), the segment x_SS = ±d_h from y_SS = 0 to the rim,
+/// the arc of radius r_i, the segment back to y_SS = 0; between the halves, the stretch
+/// of y_SS = 0 where one half reaches further than the other (eq. 9).
+pub fn bos_outline(frame: &SaddleFrame, bos: &BaseOfSupport, out: &mut Vec<Vector2<f64>>) {
+    let dh = bos.heel_to_cop;
+    let start = out.len();
+    let mut push = |x: f64, y: f64| out.push(frame.to_task(Vector2::new(x, y)));
+    for (r, sign) in [(bos.r_left, 1.0), (bos.r_right, -1.0)] {
+        // Angles in SS measured from +x_SS; the left half runs 0 → π, the right π → 2π.
+        let (a0, a1) = if r > dh {
+            let rim = (r * r - dh * dh).sqrt();
+            let a = rim.atan2(dh);
+            // Up the front edge x = +d_h (left) or down the back edge x = −d_h (right).
+            push(sign * dh, 0.0);
+            (a, core::f64::consts::PI - a)
+        } else {
+            (0.0, core::f64::consts::PI)
+        };
+        for k in 0..=ARC_POINTS {
+            let a = a0 + (a1 - a0) * k as f64 / ARC_POINTS as f64;
+            push(sign * r * a.cos(), sign * r * a.sin());
+        }
+        if r > dh {
+            push(-sign * dh, 0.0);
+        }
+    }
+    if let Some(&first) = out.get(start) {
+        out.push(first);
+    }
+}
+
+/// The support polygon of a sample: the convex hull of the loaded feet's ground points,
+/// by the facade's rule (`poise::Assessor` measures `zmp_margin`, `cop_margin` and
+/// `capture_margin` to it): a foot with heel, MT1, MT5 and toe markers gives its heel
+/// widened to ± 0.3·foot width, MT1, MT5 and toe; otherwise the rectangle of the
+/// subject's foot (d_h behind the extrapolated CoP, `cop_to_toe` ahead, ± half the foot
+/// width). Loaded feet only; both when no contact is known. `None` without area.
+#[must_use]
+pub fn support_polygon(s: &Sample, subject: &Subject) -> Option<ConvexPolygon<POLYGON_VERTICES>> {
+    let mut pts = [Vector2::zeros(); 10];
+    let mut n = 0;
+    let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
+    for f in &s.feet {
+        if f.contact.loaded().unwrap_or(!any_known) {
+            for p in foot_points(f, subject) {
+                if let Some(slot) = pts.get_mut(n) {
+                    *slot = p;
+                    n += 1;
+                }
+            }
+        }
+    }
+    ConvexPolygon::hull(pts.get(..n)?).ok()
+}
+
+fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
+    let cop = f.cop.xy();
+    let toe = f.toe.map(|t| t.xy());
+    let heel = f.heel.map(|h| h.xy());
+    let axis = match (heel, toe) {
+        (Some(h), Some(t)) if (t - h).norm() > 1e-3 => (t - h).normalize(),
+        _ => Vector2::new(1.0, 0.0),
+    };
+    let lateral = Vector2::new(-axis.y, axis.x);
+    let half_w = 0.5 * subject.foot_width;
+    match (heel, f.mt1, f.mt5, toe) {
+        (Some(h), Some(m1), Some(m5), Some(t)) => {
+            let hw = 0.6 * half_w;
+            [h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t]
+        }
+        _ => {
+            let back = cop - axis * subject.heel_to_cop;
+            let front = cop + axis * subject.cop_to_toe;
+            [
+                back + lateral * half_w,
+                back - lateral * half_w,
+                front + lateral * half_w,
+                front - lateral * half_w,
+                cop,
+            ]
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

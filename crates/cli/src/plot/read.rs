@@ -1,0 +1,188 @@
+//! Reading a verdict log for the figure: the verdict fields per sample (CDR or JSON) and
+//! the outlines of the Foxglove scene updates.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use mcap::records::{Channel, MessageHeader, SchemaHeader};
+
+use crate::mcap_io::{SkippedChunk, Visitor, read_mcap};
+
+/// The verdict fields a figure needs, one per sample.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    /// Log time, s.
+    pub t: Vec<f64>,
+    /// Class index (into [`crate::verdict::CLASSES`]).
+    pub class: Vec<usize>,
+    /// CoM (x, y), m.
+    pub com: Vec<(f64, f64)>,
+    /// XCoM (x, y), m.
+    pub xcom: Vec<(f64, f64)>,
+    /// Left and right extrapolated CoPs, m.
+    pub feet: Vec<(f64, f64)>,
+    /// XCoM margin, m.
+    pub xcom_margin: Vec<f64>,
+    /// CoM margin, m.
+    pub com_margin: Vec<f64>,
+    /// ZMP margin, m.
+    pub zmp_margin: Vec<f64>,
+    /// Measured-CoP margin, m.
+    pub cop_margin: Vec<f64>,
+    /// Scene outlines, in log-time order.
+    pub outlines: Vec<Outlines>,
+}
+
+/// The outlines of one scene update (ground plane, m).
+#[derive(Clone, Debug, Default)]
+pub struct Outlines {
+    /// Log time, s.
+    pub t: f64,
+    /// Class index of the verdict it shows.
+    pub class: usize,
+    /// BoS outline (closed), empty when none.
+    pub bos: Vec<(f64, f64)>,
+    /// Support polygon (closed), empty when none.
+    pub support: Vec<(f64, f64)>,
+}
+
+/// The part of a `foxglove.SceneUpdate` the figure reads.
+#[derive(serde::Deserialize)]
+struct SceneMsg {
+    entities: Vec<SceneEntity>,
+}
+
+#[derive(serde::Deserialize)]
+struct SceneEntity {
+    id: String,
+    #[serde(default)]
+    metadata: Vec<SceneKeyValue>,
+    #[serde(default)]
+    lines: Vec<SceneLine>,
+}
+
+#[derive(serde::Deserialize)]
+struct SceneKeyValue {
+    key: String,
+    value: String,
+}
+
+#[derive(serde::Deserialize)]
+struct SceneLine {
+    points: Vec<ScenePoint>,
+}
+
+#[derive(serde::Deserialize)]
+struct ScenePoint {
+    x: f64,
+    y: f64,
+}
+
+#[derive(Default)]
+struct Collect {
+    schemas: std::collections::HashMap<u16, String>,
+    /// Verdict channels and their message encoding.
+    verdict_channels: std::collections::HashMap<u16, String>,
+    scene_channels: std::collections::HashSet<u16>,
+    s: Series,
+}
+
+fn class_index(name: &str) -> usize {
+    crate::verdict::CLASSES
+        .iter()
+        .position(|c| crate::verdict::class_name(*c) == name)
+        .unwrap_or(4)
+}
+
+fn scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
+    let msg: SceneMsg = serde_json::from_slice(data).ok()?;
+    let mut o = Outlines {
+        t,
+        ..Outlines::default()
+    };
+    let points = |e: &SceneEntity| {
+        e.lines
+            .iter()
+            .flat_map(|l| l.points.iter().map(|p| (p.x, p.y)))
+            .collect::<Vec<_>>()
+    };
+    for e in &msg.entities {
+        match e.id.as_str() {
+            crate::assess::scene::BOS_ENTITY => {
+                o.bos = points(e);
+                if let Some(kv) = e.metadata.iter().find(|kv| kv.key == "class") {
+                    o.class = class_index(&kv.value);
+                }
+            }
+            crate::assess::scene::SUPPORT_ENTITY => o.support = points(e),
+            _ => {}
+        }
+    }
+    Some(o)
+}
+
+fn nan(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
+}
+
+impl Visitor for Collect {
+    fn schema(&mut self, h: &SchemaHeader, _: &[u8]) {
+        self.schemas.insert(h.id, h.name.clone());
+    }
+    fn channel(&mut self, c: &Channel) {
+        match self.schemas.get(&c.schema_id).map(String::as_str) {
+            Some(name) if crate::verdict::is_verdict_schema(name) => {
+                self.verdict_channels
+                    .insert(c.id, c.message_encoding.clone());
+            }
+            Some(crate::schema::SCENE_UPDATE) if c.message_encoding == "json" => {
+                self.scene_channels.insert(c.id);
+            }
+            _ => {}
+        }
+    }
+    fn message(&mut self, h: &MessageHeader, data: &[u8]) -> anyhow::Result<()> {
+        let t = h.log_time as f64 * 1e-9;
+        if self.scene_channels.contains(&h.channel_id) {
+            self.s.outlines.extend(scene_outlines(t, data));
+            return Ok(());
+        }
+        let Some(encoding) = self.verdict_channels.get(&h.channel_id) else {
+            return Ok(());
+        };
+        let Ok(v) = crate::verdict::decode(encoding, data) else {
+            return Ok(());
+        };
+        let s = &mut self.s;
+        s.t.push(t);
+        s.class.push(class_index(&v.class));
+        s.com.push((nan(v.com[0]), nan(v.com[1])));
+        s.xcom.push((nan(v.xcom[0]), nan(v.xcom[1])));
+        for f in v.feet_cop {
+            s.feet.push((nan(f[0]), nan(f[1])));
+        }
+        s.xcom_margin.push(nan(v.xcom_margin));
+        s.com_margin.push(nan(v.com_margin));
+        s.zmp_margin.push(nan(v.zmp_margin));
+        s.cop_margin.push(nan(v.cop_margin));
+        Ok(())
+    }
+    fn chunk_skipped(&mut self, _: &SkippedChunk) {}
+}
+
+/// Reads the verdicts of a log.
+///
+/// # Errors
+/// When the file cannot be read or holds no `poise.Verdict` messages.
+pub fn read_series(path: &Path) -> anyhow::Result<Series> {
+    let f = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut c = Collect::default();
+    read_mcap(f, &mut c)?;
+    if c.s.t.is_empty() {
+        bail!(
+            "{}: no poise.Verdict messages (plot the output of `poise assess -o`)",
+            path.display()
+        );
+    }
+    Ok(c.s)
+}

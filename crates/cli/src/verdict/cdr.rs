@@ -1,0 +1,176 @@
+//! `poise/msg/Verdict`: the verdict as a ROS 2 CDR message (little endian, XCDR1).
+//!
+//! Same fields and names as the JSON `poise.Verdict`; `feet_cop` is flattened to four
+//! numbers (left x, left y, right x, right y) because `ros2msg` has no nested arrays, and
+//! a value that was not computed is NaN (JSON writes `null`). The two fields that are not
+//! `float64` come last, so no padding sits between the numbers.
+
+use std::borrow::Cow;
+
+use super::VerdictMsg;
+use crate::cdr::{CdrError, CdrReader, CdrWriter};
+use crate::schema::Time;
+
+/// The `ros2msg` schema text of `poise/msg/Verdict`, as written into MCAP schema records.
+pub const VERDICT_ROS2MSG: &str = "\
+# poise/msg/Verdict: the balance verdict of one input sample (poise::Assessor::assess).
+# Task-space frame (x forward, y left, z up), SI units. NaN: not computed (see class, reason).
+builtin_interfaces/Time timestamp  # log time of the input sample
+string source                      # topic of the input sample
+string class                       # stable, marginal, step_required, unrecoverable, invalid_input
+string reason                      # snake case; detail after a colon, e.g. missing_marker:left_heel
+string phase                       # unknown, double, left_single, right_single, flight
+float64[3] com                     # CoM of the sample, m
+float64[4] feet_cop                # left x, left y, right x, right y extrapolated CoP, m
+float64[2] saddle_point            # saddle point s0, m (Tiseo 2018 eq. A.5)
+float64 saddle_heading             # heading of x_SS, rad (eq. 1)
+float64 cop_distance               # distance between the extrapolated CoPs, m
+float64[2] com_ss                  # CoM in the saddle frame, m
+float64[2] xcom                    # extrapolated CoM c + v/omega0, m (Hof 2005)
+float64[2] xcom_ss                 # XCoM in the saddle frame, m
+float64 omega0                     # sqrt(g/l), 1/s
+float64 potential_energy           # U = M g h_CoM, J (eq. 2-3)
+float64 com_margin                 # CoM to BoS border, m, + inside (eq. 9)
+float64 xcom_margin                # XCoM to BoS border, m, + inside (eq. 9)
+float64[2] mos_ml                  # mediolateral MoS of the left, right foot, m (Hof 2007)
+float64[2] zmp                     # cart-table ZMP, m
+float64 zmp_margin                 # ZMP to support polygon, m, + inside
+float64[2] cop                     # measured CoP, m
+float64 cop_margin                 # measured CoP to support polygon, m, + inside
+float64 capture_margin             # capture point to support polygon, m, + inside
+float64 step_length_required       # m
+float64[2] step_target             # where the step must land, m
+float64[2] swing_landing           # planned landing of the swing foot (eq. 7), m
+float64 landing_margin             # XCoM margin after the planned landing, m
+uint32 substitutions               # marker substitutions, bit set
+bool swing_clamped                 # whether eq. 7 was clamped
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+";
+
+fn num(x: Option<f64>) -> f64 {
+    x.unwrap_or(f64::NAN)
+}
+
+fn opt(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// Encodes `m` as `poise/msg/Verdict` CDR into `w` (cleared first; no allocation once
+/// `w` has grown to a message's size).
+pub fn encode_cdr(m: &VerdictMsg<'_>, w: &mut CdrWriter) {
+    let w = w.start();
+    w.i32(i32::try_from(m.timestamp.sec).unwrap_or(i32::MAX))
+        .u32(m.timestamp.nsec)
+        .string(&m.source)
+        .string(&m.class)
+        .string(&m.reason)
+        .string(&m.phase);
+    for x in m.com {
+        w.f64(num(x));
+    }
+    for x in m.feet_cop.iter().flatten() {
+        w.f64(num(*x));
+    }
+    let pair = |w: &mut CdrWriter, p: [Option<f64>; 2]| {
+        w.f64(num(p[0])).f64(num(p[1]));
+    };
+    pair(w, m.saddle_point);
+    w.f64(num(m.saddle_heading)).f64(num(m.cop_distance));
+    pair(w, m.com_ss);
+    pair(w, m.xcom);
+    pair(w, m.xcom_ss);
+    w.f64(num(m.omega0))
+        .f64(num(m.potential_energy))
+        .f64(num(m.com_margin))
+        .f64(num(m.xcom_margin));
+    pair(w, m.mos_ml);
+    pair(w, m.zmp);
+    w.f64(num(m.zmp_margin));
+    pair(w, m.cop);
+    w.f64(num(m.cop_margin))
+        .f64(num(m.capture_margin))
+        .f64(num(m.step_length_required));
+    pair(w, m.step_target);
+    pair(w, m.swing_landing);
+    w.f64(num(m.landing_margin))
+        .u32(m.substitutions)
+        .bool(m.swing_clamped);
+}
+
+/// Decodes a `poise/msg/Verdict` CDR message (either byte order), borrowing its strings.
+/// NaN and infinities come back as `None`, as in the JSON form.
+///
+/// # Errors
+/// A [`CdrError`] when the bytes are not such a message.
+pub fn decode_cdr(data: &[u8]) -> Result<VerdictMsg<'_>, CdrError> {
+    let mut r = CdrReader::new(data)?;
+    let sec = r.i32("timestamp.sec")?;
+    let nsec = r.u32("timestamp.nanosec")?;
+    let mut s = |f| r.string(f).map(Cow::Borrowed);
+    let (source, class, reason, phase) = (s("source")?, s("class")?, s("reason")?, s("phase")?);
+    let mut f = |name| r.f64(name).map(opt);
+    let com = [f("com")?, f("com")?, f("com")?];
+    let feet_cop = [
+        [f("feet_cop")?, f("feet_cop")?],
+        [f("feet_cop")?, f("feet_cop")?],
+    ];
+    let saddle_point = [f("saddle_point")?, f("saddle_point")?];
+    let saddle_heading = f("saddle_heading")?;
+    let cop_distance = f("cop_distance")?;
+    let com_ss = [f("com_ss")?, f("com_ss")?];
+    let xcom = [f("xcom")?, f("xcom")?];
+    let xcom_ss = [f("xcom_ss")?, f("xcom_ss")?];
+    let omega0 = f("omega0")?;
+    let potential_energy = f("potential_energy")?;
+    let com_margin = f("com_margin")?;
+    let xcom_margin = f("xcom_margin")?;
+    let mos_ml = [f("mos_ml")?, f("mos_ml")?];
+    let zmp = [f("zmp")?, f("zmp")?];
+    let zmp_margin = f("zmp_margin")?;
+    let cop = [f("cop")?, f("cop")?];
+    let cop_margin = f("cop_margin")?;
+    let capture_margin = f("capture_margin")?;
+    let step_length_required = f("step_length_required")?;
+    let step_target = [f("step_target")?, f("step_target")?];
+    let swing_landing = [f("swing_landing")?, f("swing_landing")?];
+    let landing_margin = f("landing_margin")?;
+    let substitutions = r.u32("substitutions")?;
+    let swing_clamped = r.bool("swing_clamped")?;
+    Ok(VerdictMsg {
+        timestamp: Time {
+            sec: u32::try_from(sec).unwrap_or(0),
+            nsec,
+        },
+        source,
+        class,
+        reason,
+        phase,
+        com,
+        feet_cop,
+        saddle_point,
+        saddle_heading,
+        cop_distance,
+        com_ss,
+        xcom,
+        xcom_ss,
+        omega0,
+        potential_energy,
+        com_margin,
+        xcom_margin,
+        mos_ml,
+        zmp,
+        zmp_margin,
+        cop,
+        cop_margin,
+        capture_margin,
+        step_length_required,
+        step_target,
+        swing_landing,
+        swing_clamped,
+        landing_margin,
+        substitutions,
+    })
+}

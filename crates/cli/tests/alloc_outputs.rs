@@ -1,0 +1,170 @@
+//! After set-up, encoding a verdict (CDR and JSON), its Foxglove scene (with the BoS
+//! outline and the support polygon) and its reason allocates nothing; the whole output
+//! path (`Outputs` writing MCAP and CSV) allocates only the `mcap` writer's per-chunk
+//! bookkeeping (its message indexes start empty in every 1 MiB chunk: ~60 allocations
+//! a chunk), a few hundredths of an allocation per sample.
+//!
+//! A counting global allocator: this file is its own test binary; only the test's own
+//! thread is counted (the harness allocates on its main thread meanwhile).
+#![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; test-only
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use nalgebra::Vector3;
+use poise::{Assessor, AssessorSettings, Contact, FootSample, Sample, Subject, Verdict};
+use poise_cli::assess::scene::SceneWriter;
+use poise_cli::assess::{OutputSettings, Outputs, Sink};
+use poise_cli::cdr::CdrWriter;
+use poise_cli::mcap_io::Compression;
+use poise_cli::synth::{Scenario, body_state};
+use poise_cli::verdict::{VerdictEncoding, VerdictMsg, encode_cdr, write_json, write_reason};
+
+struct Counting;
+
+static ALLOCS: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+// SAFETY: forwards to the system allocator; only counts calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        count();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        count();
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+/// Allocations made by this thread while `f` runs.
+fn allocs_in(f: impl FnOnce()) -> u64 {
+    let before = ALLOCS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    ALLOCS.load(Ordering::Relaxed) - before
+}
+
+/// Walking samples (a step-required mix: the FPE runs) and their verdicts.
+fn verdicts(n: u64) -> Vec<(u64, Sample, Verdict)> {
+    let subject = Subject::default();
+    let mut a = Assessor::new(AssessorSettings::default(), subject).expect("assessor");
+    (0..n)
+        .map(|i| {
+            let b = body_state(i, 1000.0, Scenario::Overground);
+            let v3 = |p: Option<poise_cli::schema::Vec3>| {
+                p.map_or(Vector3::from_element(f64::NAN), |p| {
+                    Vector3::new(p.x, p.y, p.z)
+                })
+            };
+            let foot = |f: &poise_cli::schema::FootState| {
+                FootSample::from_cop(
+                    v3(f.cop),
+                    if f.contact { Contact::On } else { Contact::Off },
+                )
+            };
+            let mut s = Sample::new(
+                b.timestamp.seconds(),
+                v3(b.com),
+                Some(v3(b.com_velocity)),
+                [foot(&b.left), foot(&b.right)],
+            );
+            if i % 7 == 0 {
+                s.com.x = f64::NAN; // invalid input: a reason with detail text
+            }
+            let v = a.assess(&s);
+            (b.timestamp.to_nanos(), s, v)
+        })
+        .collect()
+}
+
+#[test]
+fn encoding_a_verdict_and_its_scene_allocates_nothing() {
+    let vs = verdicts(3000);
+    let subject = Subject::default();
+    let (mut cdr, mut json, mut scene_buf) = (CdrWriter::default(), Vec::new(), Vec::new());
+    let mut reason = String::new();
+    let mut scene = SceneWriter::default();
+    let mut encode = |(ns, s, v): &(u64, Sample, Verdict)| {
+        write_reason(v.reason, &mut reason);
+        let m = VerdictMsg::new(*ns, "/body", v, Some(s), Some(&reason));
+        encode_cdr(&m, &mut cdr);
+        json.clear();
+        write_json(&m, &mut json);
+        scene_buf.clear();
+        scene
+            .write(*ns, v, Some(s), &subject, &mut scene_buf)
+            .expect("scene");
+        cdr.bytes().len() + json.len() + scene_buf.len()
+    };
+    // Set-up: the buffers grow to their largest message.
+    let mut bytes = 0;
+    for x in &vs[..1000] {
+        bytes += encode(x);
+    }
+    let n = allocs_in(|| {
+        for x in &vs[1000..] {
+            bytes += encode(x);
+        }
+    });
+    assert!(bytes > 0);
+    assert_eq!(n, 0, "{n} allocations in 2000 samples");
+}
+
+#[test]
+fn the_output_path_allocates_far_less_than_once_per_sample() {
+    let vs = verdicts(12_000);
+    let dir = std::env::temp_dir().join(format!("poise-alloc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    for encoding in [VerdictEncoding::Cdr, VerdictEncoding::Json] {
+        let settings = OutputSettings {
+            compression: Compression::None,
+            verdict_encoding: encoding,
+            ..OutputSettings::default()
+        };
+        let mut out = Outputs::create(
+            Some(&dir.join("v.mcap")),
+            Some(&dir.join("v.csv")),
+            &settings,
+        )
+        .expect("outputs");
+        out.channel(1, "/body");
+        for (ns, s, v) in &vs[..2000] {
+            out.verdict(*ns, 1, v, Some(s), None).expect("verdict");
+        }
+        let n = allocs_in(|| {
+            for (ns, s, v) in &vs[2000..] {
+                out.verdict(*ns, 1, v, Some(s), None).expect("verdict");
+            }
+        });
+        // 10 000 samples at 1 kHz of ~0.4 KB (CDR) or ~1 KB (JSON), plus a 30 Hz scene:
+        // 5 to 10 chunks of 1 MiB at ~60 allocations each (measured: 306 and 556).
+        assert!(
+            n < 10_000 / 10,
+            "{encoding:?}: {n} allocations in 10 000 samples"
+        );
+        println!("{encoding:?}: {n} allocations in 10 000 samples (mcap chunk bookkeeping)");
+        out.finish().expect("finish");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
