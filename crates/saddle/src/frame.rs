@@ -94,6 +94,8 @@ impl SaddleFrame {
         // by the check.
         let cop_distance = math::sqrt(d.x * d.x + d.y * d.y);
         // One division, then products: divisions are the slow part of this function.
+        // (A faster rounding of 1/D or t would move the frame by an ulp, which is enough
+        // to move a CoM on the saddle line to the other side and change its XCoM.)
         let inv_d = 1.0 / cop_distance;
         let y_axis = d * inv_d;
         let x_axis = Vector2::new(y_axis.y, -y_axis.x);

@@ -3,12 +3,13 @@
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Quantity, SaddleError, SettingsError, finite3, positive};
+use crate::error::{Quantity, SaddleError, SettingsError, positive};
 use crate::frame::SaddleFrame;
-use crate::math;
 use crate::potential::{Legs, PotentialStatus, Side, potential};
-use crate::settings::{SaddleSettings, XcomLength};
+use crate::settings::SaddleSettings;
 use crate::support::{BaseOfSupport, Margin};
+
+mod stability;
 
 /// One posture: what [`SaddleSpace::evaluate`] needs per sample (SI, TS frame: x
 /// forward, y left, z up, origin on the ground).
@@ -160,89 +161,6 @@ impl SaddleSpace {
             xcom_margin: s.xcom_margin,
         })
     }
-
-    /// Frame, CoM/XCoM in SS and both margins: what `evaluate` and `margins` share.
-    ///
-    /// Everything is computed first and checked afterwards, in the order the errors are
-    /// documented (CoM, velocity, frame, pendulum length, range): one straight block of
-    /// arithmetic, so the compiler picks values with masks rather than branches that a
-    /// stream of postures would mispredict. Bad inputs only make NaN or ∞ on the way.
-    #[inline(always)]
-    fn stability(&self, input: &SaddleInput) -> Result<Stability, SaddleError> {
-        let g = self.settings.gravity;
-        let (l_left, l_right) = match self.settings.xcom_length {
-            XcomLength::SupportLeg => (input.h_left, input.h_right),
-            XcomLength::ComHeight => (input.com.z, input.com.z),
-            XcomLength::Fixed(l) => (l, l),
-        };
-        // 1/ω0 = sqrt(l/g) of both sides, ahead of knowing the CoM's side: the XCoM then
-        // does not wait for a division and a root after the CoM is in SS.
-        let inv_omega0_left = math::sqrt(l_left / g);
-        let inv_omega0_right = math::sqrt(l_right / g);
-        let frame = SaddleFrame::unchecked(input.left, input.right, input.h_left, input.h_right);
-        let com_xy = input.com.xy();
-        let vel_xy = input.com_velocity.xy();
-        let c_ss = frame.to_saddle(com_xy);
-        let v_ss = frame.to_saddle_vector(vel_xy);
-        let side = Side::of_y_ss(c_ss.y);
-        let left_side = c_ss.y >= 0.0;
-        let l = if left_side { l_left } else { l_right };
-        let inv_omega0 = if left_side {
-            inv_omega0_left
-        } else {
-            inv_omega0_right
-        };
-        // XCoM = c + v/ω0 (Hof 2005); in SS directly, since eq. 1 is affine.
-        let x_ss = c_ss + v_ss * inv_omega0;
-        let bos = BaseOfSupport::new(&frame, self.settings.heel_to_cop);
-        let [com_margin, xcom_margin] = bos.margins(&frame, c_ss, x_ss);
-        let xcom = frame.to_task(x_ss);
-
-        finite3(&input.com, Quantity::ComPosition)?;
-        finite3(&input.com_velocity, Quantity::ComVelocity)?;
-        frame.check(
-            input.left,
-            input.right,
-            input.h_left,
-            input.h_right,
-            self.settings.feet_together_epsilon,
-        )?;
-        positive(l, Quantity::PendulumLength)?;
-        // One probe instead of a dozen branches: a sum is finite iff every term is
-        // (barring an overflow of the sum itself, out of range anyway). c_ss and x_ss
-        // cover every input that reaches the margins (x_ss = c_ss + v_ss/ω0), the frame
-        // is already checked, and the XCoM in TS covers the way back.
-        let probe = (c_ss.x + c_ss.y) + (x_ss.x + x_ss.y) + (xcom.x + xcom.y);
-        if !probe.is_finite() {
-            return Err(SaddleError::OutOfRange(Quantity::ComPosition));
-        }
-        Ok(Stability {
-            frame,
-            bos,
-            c_ss,
-            v_ss,
-            side,
-            inv_omega0,
-            xcom,
-            x_ss,
-            com_margin,
-            xcom_margin,
-        })
-    }
-}
-
-/// What `evaluate` and `margins` share.
-struct Stability {
-    frame: SaddleFrame,
-    bos: BaseOfSupport,
-    c_ss: Vector2<f64>,
-    v_ss: Vector2<f64>,
-    side: Side,
-    inv_omega0: f64,
-    xcom: Vector2<f64>,
-    x_ss: Vector2<f64>,
-    com_margin: Margin,
-    xcom_margin: Margin,
 }
 
 /// The frame and both margins, from [`SaddleSpace::margins`].

@@ -111,6 +111,31 @@ impl BaseOfSupport {
         ]
     }
 
+    /// [`BaseOfSupport::margins`] for a BoS made by [`BaseOfSupport::new`] from the frame
+    /// of CoPs p_L, p_R and legs h_L, h_R. The rims need r² − d_h²; r_R² = t²·D² with
+    /// t = 1/2 + (h_R² − h_L²)/(2D²) (eq. A.2) is worked out here from D² directly, so
+    /// the rims' roots run alongside the root D instead of after it (and after the
+    /// division for 1/D). It differs from r_R·r_R in the last bits only.
+    #[inline(always)]
+    pub(crate) fn margins_of_frame(
+        &self,
+        frame: &SaddleFrame,
+        legs: (Vector2<f64>, Vector2<f64>, f64, f64),
+        a_ss: Vector2<f64>,
+        b_ss: Vector2<f64>,
+    ) -> [Margin; 2] {
+        let (left, right, h_left, h_right) = legs;
+        let d = left - right;
+        let d2 = d.x * d.x + d.y * d.y;
+        let t = 0.5 + 0.5 * (h_right * h_right - h_left * h_left) / d2;
+        let s = 1.0 - t;
+        let border = Border::with_squares(self, s * s * d2, t * t * d2);
+        [
+            self.margin_on(&border, frame, a_ss),
+            self.margin_on(&border, frame, b_ss),
+        ]
+    }
+
     #[inline(always)]
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         let (nearest_ss, dist) = border.nearest(p_ss);

@@ -184,11 +184,17 @@ proptest! {
             prop_assert_eq!(a.side, Side::Left);
             prop_assert_eq!(b.side, Side::Right);
             if let (Some(ua), Some(ub)) = (energy(&a.potential), energy(&b.potential)) {
-                // |∇U| ≤ M g ρ/h_CoM; a 2e-9 m step changes U by far less than 1e-4 J
-                // unless h_CoM is tiny (then both are near the rim; skip).
+                // |∇U| ≤ M g ρ/h_CoM ≤ M g h/h_CoM (ρ ≤ h, the reach of the leg), so the
+                // 2e-9 m step across the line changes U by at most M g h/h_CoM · 2e-9: a
+                // jump is anything beyond twice that (plus rounding of U itself). With
+                // h_CoM of a few cm (a saddle point far past the feet) that bound is
+                // ~1e-4 J, which a flat 1e-4 J tolerance did not allow for. Near the rim
+                // (h_CoM tiny) the bound is loose anyway; skip.
                 let ha = a.potential.supported().map_or(0.0, |p| p.h_com);
                 if ha > 1e-3 {
-                    prop_assert!((ua - ub).abs() < 1e-4, "U jumps {} → {}", ua, ub);
+                    let h = hl.max(hr);
+                    let bound = 2.0 * j.mass * 9.80665 * h / ha * (2.0 * e) + 1e-9 * ua.abs();
+                    prop_assert!((ua - ub).abs() < bound, "U jumps {} → {} (bound {})", ua, ub, bound);
                 }
             }
         }

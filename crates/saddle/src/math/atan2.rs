@@ -70,9 +70,12 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let swapped = ay > ax;
     let mn = if swapped { ax } else { ay };
     let mx = if swapped { ay } else { ax };
-    let shifted = mn > TAN_PI_8 * mx;
-    let num = if shifted { mn - mx } else { mn };
-    let den = if shifted { mn + mx } else { mx };
+    // f = 1 past tan(π/8), else 0: num = mn − f·mx, den = mx + f·mn are then exactly
+    // mn − mx, mn + mx or mn, mx — one select on the comparison instead of two (two
+    // selects on one comparison compile to a branch on x86).
+    let f = if mn > TAN_PI_8 * mx { 1.0 } else { 0.0 };
+    let num = mn - f * mx;
+    let den = mx + f * mn;
     // x = y = 0: 0/0 would be NaN; the result is then 0 or ±π by the signs alone.
     let den = if den == 0.0 { 1.0 } else { den };
     let t = num / den;
@@ -83,7 +86,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
     let atan_t = t - t * (s1 + s2);
     let octant =
-        usize::from(shifted) | usize::from(swapped) << 1 | usize::from(x.is_sign_negative()) << 2;
+        usize::from(f > 0.5) | usize::from(swapped) << 1 | usize::from(x.is_sign_negative()) << 2;
     let (hi, lo, sigma) = OCTANT[octant & 7];
     // r ≥ +0, so y's sign bit is the result's (a select on it would be a branch).
     (hi + (sigma * atan_t + lo)).copysign(y)
