@@ -67,14 +67,17 @@ pub fn limits_of(biped: &Biped, support: Support) -> [JointLimit; DOF] {
     out
 }
 
-/// The weighted IK with PI correction; holds the settings and the integral of the error
-/// (no allocation; every work matrix of a step lives on the stack).
+/// The weighted IK with PI correction; holds the settings, the integral of the error and
+/// the normal equations' buffer (no allocation, ~2.5 KB).
 #[derive(Clone, Debug)]
 pub struct IkSolver {
     /// Settings (validated in [`IkSolver::new`]).
     settings: IkSettings,
     /// ∫ e dt, task units × s.
     integral: TaskVector,
+    /// The normal equations of the last step (a work buffer: every entry is rewritten by
+    /// each step, so it is neither zeroed nor returned by value).
+    work: NormalEquations,
 }
 
 /// The normal equations of one step: H = JᵀWJ + λ²I, g = JᵀW v, and the velocity box.
@@ -110,6 +113,7 @@ impl IkSolver {
         Ok(Self {
             settings,
             integral: TaskVector::zeros(),
+            work: NormalEquations::zeros(),
         })
     }
 
@@ -219,9 +223,8 @@ impl IkSolver {
                 qp: zero_qp,
             };
         }
-        // Written in place (no 2 KB return copy); every entry is overwritten.
+        // Written in place into the solver's buffer (no 2 KB zero fill or return copy).
         let limits = limits_of(biped, state.support);
-        let mut n = NormalEquations::zeros();
         let (error, gimbal, outside) = crate::normal::build(
             &self.settings,
             &mut self.integral,
@@ -230,8 +233,9 @@ impl IkSolver {
             reference,
             dt,
             &limits,
-            &mut n,
+            &mut self.work,
         );
+        let n = &self.work;
         if !error.iter().all(|v| v.is_finite()) {
             // Unusable model (e.g. NaN segment lengths): report it, do not move.
             return StepReport {
@@ -247,7 +251,7 @@ impl IkSolver {
             };
         }
         let mut theta_dot = JointVector::zeros();
-        let qp = solve(&n, self.settings.max_qp_iterations, &mut theta_dot);
+        let qp = solve(n, self.settings.max_qp_iterations, &mut theta_dot);
         let mut flags = StepFlags {
             limits_active: qp.active > 0,
             near_singular: qp.min_pivot < self.settings.singular_pivot,
