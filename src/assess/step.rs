@@ -52,7 +52,9 @@ pub(super) fn requirement(
         com_velocity: vel,
         heading,
     };
-    match advisor.assess(&input).map(|adv| adv.requirement) {
+    // Only the requirement: the advisor skips what the verdict does not read (the planar
+    // FPE's solve unless the SFPE falls back to it); same value as `assess`'s.
+    match advisor.requirement(&input) {
         Ok(StepRequirement::Step { location, .. })
             if location.x.is_finite() && location.y.is_finite() =>
         {

@@ -66,6 +66,17 @@ fn bench(c: &mut Criterion) {
     g.bench_function("step_advisor_assess", |b| {
         b.iter(|| black_box(adv.assess(black_box(&input))))
     });
+    // The Assessor's walking case: the XCoM past the front foot, the CoM 0.25 m behind
+    // it moving towards it (the SFPE flies it over the foot first), requirement only.
+    let walking = StepInput {
+        pivot: Vector3::new(0.7, -0.05, 0.0),
+        com: Vector3::new(0.45, 0.02, 0.99),
+        com_velocity: Vector3::new(1.2, 0.1, -0.01),
+        heading: 0.05,
+    };
+    g.bench_function("step_advisor_requirement_walking", |b| {
+        b.iter(|| black_box(adv.requirement(black_box(&walking))))
+    });
     let cs = CaptureSettings::default();
     g.bench_function("capture_point", |b| {
         b.iter(|| {

@@ -60,9 +60,13 @@ impl Fpe2d {
     }
 }
 
-/// Solves the planar FPE (bracketing then Illinois regula falsi, ≤ 64 + 100
-/// evaluations). `inertia` is I about the COG (kg m²), ≥ 0.
-pub fn fpe2d(st: &PlanarState, mass: f64, inertia: f64, gravity: f64) -> Result<Fpe2d, FpeError> {
+/// The input checks of [`fpe2d`], alone: `Ok` exactly when `fpe2d` would not refuse.
+pub(crate) fn check(
+    st: &PlanarState,
+    mass: f64,
+    inertia: f64,
+    gravity: f64,
+) -> Result<(), FpeError> {
     positive(mass, Quantity::Mass)?;
     non_negative(inertia, Quantity::Inertia)?;
     positive(gravity, Quantity::Gravity)?;
@@ -72,6 +76,13 @@ pub fn fpe2d(st: &PlanarState, mass: f64, inertia: f64, gravity: f64) -> Result<
     }
     finite(st.vx, Quantity::ComVelocity)?;
     finite(st.vz, Quantity::ComVelocity)?;
+    Ok(())
+}
+
+/// Solves the planar FPE (bracketing then Illinois regula falsi, ≤ 64 + 100
+/// evaluations). `inertia` is I about the COG (kg m²), ≥ 0.
+pub fn fpe2d(st: &PlanarState, mass: f64, inertia: f64, gravity: f64) -> Result<Fpe2d, FpeError> {
+    check(st, mass, inertia, gravity)?;
     let r2 = st.x * st.x + st.h * st.h;
     let rate = (st.vx * st.h - st.vz * st.x) / r2;
     let h0 = inertia * rate + mass * st.h * st.vx;

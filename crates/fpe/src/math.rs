@@ -37,6 +37,14 @@ pub(crate) fn sin(x: f64) -> f64 {
     libm::sin(x)
 }
 
+/// (sin x, cos x) of an angle in radians (`libm::sincos`: the same kernels and
+/// argument reduction as `libm::sin` and `libm::cos`, so the same two values, bit for
+/// bit, for the price of one reduction).
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
 /// Arc cosine, in radians, of `x` clamped to [−1, 1] (`libm::acos`).
 #[inline]
 pub(crate) fn acos_clamped(x: f64) -> f64 {

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{FpeError, Quantity, positive};
 use crate::impact::{leg_angles, solve2};
-use crate::math::{cos, sin};
+use crate::math::{cos, sin, sin_cos};
 use crate::sip::{Sip, SipState, leg_frame};
 
 /// Settings of the simulator, with documented defaults.
@@ -71,14 +71,13 @@ impl SimSettings {
 /// Accelerations (ω̇, γ̇) (rad/s²) of the SIP in state `st`; zero if M is singular.
 #[must_use]
 pub fn accelerations(sip: &Sip, st: &SipState) -> (f64, f64) {
-    let m = sip.mass_matrix(st.theta);
-    let dm = sip.mass_matrix_dtheta(st.theta);
+    // sin θ and cos θ once (the same values the three θ-functions would each compute).
+    let (s, c) = sin_cos(st.theta);
+    let m = sip.mass_matrix_sc(s, c);
+    let dm = sip.mass_matrix_dtheta_sc(s, c);
     let u = Vector2::new(st.omega, st.gamma);
-    let rhs = -(dm * u) * st.omega
-        + Vector2::new(
-            0.5 * u.dot(&(dm * u)) + sip.upright_energy() * sin(st.theta),
-            0.0,
-        );
+    let rhs =
+        -(dm * u) * st.omega + Vector2::new(0.5 * u.dot(&(dm * u)) + sip.upright_energy() * s, 0.0);
     solve2(&m, &rhs).map_or((0.0, 0.0), |a| (a.x, a.y))
 }
 

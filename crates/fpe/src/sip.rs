@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::body::validate_inertia;
 use crate::error::{FpeError, Quantity, finite, positive};
-use crate::math::{atan, cos, sin, sqrt, tan};
+use crate::math::{atan, cos, sin, sin_cos, sqrt, tan};
 
 /// Standard gravity g (m/s²), DESIGN.md §2.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -62,14 +62,14 @@ impl SipState {
 /// Rotation about z by `a` (rad).
 #[must_use]
 pub fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = (sin(a), cos(a));
+    let (s, c) = sin_cos(a);
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// Rotation about y by `a` (rad).
 #[must_use]
 pub fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = (sin(a), cos(a));
+    let (s, c) = sin_cos(a);
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
@@ -126,7 +126,8 @@ impl Sip {
     /// M_γγ = I₃₃ cos²θ + I₁₁ sin²θ − 2 I₃₁ sin θ cos θ + mL² sin²θ.
     #[must_use]
     pub fn mass_matrix(&self, theta: f64) -> Matrix2<f64> {
-        self.mass_matrix_sc(sin(theta), cos(theta))
+        let (s, c) = sin_cos(theta);
+        self.mass_matrix_sc(s, c)
     }
 
     /// [`Sip::mass_matrix`] from s = sin θ and c = cos θ.
@@ -143,7 +144,13 @@ impl Sip {
     /// dM/dθ of [`Sip::mass_matrix`] (kg m²/rad).
     #[must_use]
     pub fn mass_matrix_dtheta(&self, theta: f64) -> Matrix2<f64> {
-        let (s, c) = (sin(theta), cos(theta));
+        let (s, c) = sin_cos(theta);
+        self.mass_matrix_dtheta_sc(s, c)
+    }
+
+    /// [`Sip::mass_matrix_dtheta`] from s = sin θ and c = cos θ.
+    #[must_use]
+    pub fn mass_matrix_dtheta_sc(&self, s: f64, c: f64) -> Matrix2<f64> {
         let i = &self.inertia;
         let dwg = -i[(1, 2)] * s - i[(0, 1)] * c;
         let dgg =
@@ -188,15 +195,15 @@ impl Sip {
     /// COG relative to the pivot (m): L (sin θ cos θ_z, sin θ sin θ_z, cos θ).
     #[must_use]
     pub fn cog(&self, theta_z: f64, theta: f64) -> Vector3<f64> {
-        let (s, c) = (sin(theta), cos(theta));
+        let (s, c) = sin_cos(theta);
         Vector3::new(s * cos(theta_z), s * sin(theta_z), c) * self.length
     }
 
     /// COG velocity (m/s) = V^COG (ω, γ), the partial velocities of eq. 29.
     #[must_use]
     pub fn cog_velocity(&self, st: &SipState) -> Vector3<f64> {
-        let (s, c) = (sin(st.theta), cos(st.theta));
-        let (sz, cz) = (sin(st.theta_z), cos(st.theta_z));
+        let (s, c) = sin_cos(st.theta);
+        let (sz, cz) = sin_cos(st.theta_z);
         let l = self.length;
         Vector3::new(
             l * (c * cz * st.omega - s * sz * st.gamma),
@@ -230,7 +237,8 @@ impl Sip {
     /// `theta`) or M_γγ vanishes; `omega_sign` picks the branch.
     #[must_use]
     pub fn rates_at(&self, theta: f64, t0: f64, k0: f64, omega_sign: f64) -> Option<(f64, f64)> {
-        self.rates_at_sc(sin(theta), cos(theta), t0, k0, omega_sign)
+        let (s, c) = sin_cos(theta);
+        self.rates_at_sc(s, c, t0, k0, omega_sign)
     }
 
     /// [`Sip::rates_at`] from s = sin θ and c = cos θ.
@@ -271,11 +279,11 @@ impl Sip {
         if v.iter().any(|x| !x.is_finite()) {
             return Err(FpeError::NotFinite(Quantity::ComVelocity));
         }
-        let (s, c) = (sin(theta), cos(theta));
+        let (s, c) = sin_cos(theta);
         if c < 1e-6 {
             return Err(FpeError::OutOfRange(Quantity::Angle));
         }
-        let (sz, cz) = (sin(theta_z), cos(theta_z));
+        let (sz, cz) = sin_cos(theta_z);
         let along = v.x * cz + v.y * sz;
         let across = -v.x * sz + v.y * cz;
         let omega = along / (self.length * c);

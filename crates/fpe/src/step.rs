@@ -124,6 +124,44 @@ impl StepAdvisor {
     /// Assesses one sample. `Err` only for unusable input (non-finite, CoM not above
     /// the pivot, tilt ≥ 1.2 rad).
     pub fn assess(&self, input: &StepInput) -> Result<StepAdvice, FpeError> {
+        let p = self.parts(input)?;
+        let f2 = fpe2d(
+            &p.planar,
+            self.body.mass,
+            p.i_perp,
+            self.settings.capture.gravity,
+        )?;
+        let fpe2d_point = input.com.xy() + p.dir * f2.distance;
+        let requirement = self.verdict(&p, fpe2d_point);
+        Ok(StepAdvice {
+            capture_point: p.xi,
+            capture: p.capture,
+            fpe2d: f2,
+            fpe2d_point,
+            model: p.model,
+            sfpe: p.sfpe,
+            sfpe_point: p.sfpe_point,
+            requirement,
+        })
+    }
+
+    /// Only [`StepAdvice::requirement`] of [`StepAdvisor::assess`], the same value and the
+    /// same `Err` cases, without the planar FPE's solve unless the verdict falls back to it
+    /// (the SFPE found no step and did not rule one out).
+    pub fn requirement(&self, input: &StepInput) -> Result<StepRequirement, FpeError> {
+        let p = self.parts(input)?;
+        let point = if falls_back(p.sfpe.status) {
+            let g = self.settings.capture.gravity;
+            let f2 = fpe2d(&p.planar, self.body.mass, p.i_perp, g)?;
+            input.com.xy() + p.dir * f2.distance
+        } else {
+            Vector2::repeat(f64::NAN) // not read by `verdict`
+        };
+        Ok(self.verdict(&p, point))
+    }
+
+    /// Everything but the planar FPE's solve (its input checks included).
+    fn parts(&self, input: &StepInput) -> Result<Parts, FpeError> {
         let s = &self.settings;
         if input.pivot.iter().any(|x| !x.is_finite()) {
             return Err(FpeError::NotFinite(Quantity::Pivot));
@@ -157,8 +195,7 @@ impl StepAdvisor {
             vx: vh,
             vz: v.z,
         };
-        let f2 = fpe2d(&planar, self.body.mass, i_perp, g)?;
-        let fpe2d_point = input.com.xy() + Vector2::new(ux, uy) * f2.distance;
+        crate::fpe2d::check(&planar, self.body.mass, i_perp, g)?;
         let from_cog = sip_from_cog(&self.body, &rel, &v, input.heading, g, s.reorient)?;
         let mut sfpe_settings = s.sfpe;
         sfpe_settings.max_step_length = s.capture.max_step_length;
@@ -167,40 +204,67 @@ impl StepAdvisor {
         } else {
             return Err(FpeError::OutOfRange(Quantity::ComPosition));
         };
-        let sfpe_point = ankle + sfpe.step.landing.xy();
+        Ok(Parts {
+            xi,
+            capture,
+            ankle,
+            dir: Vector2::new(ux, uy),
+            planar,
+            i_perp,
+            model: from_cog.model,
+            sfpe_point: ankle + sfpe.step.landing.xy(),
+            sfpe,
+        })
+    }
+
+    /// The verdict from the SFPE, else (see [`falls_back`]) the planar FPE's landing
+    /// point `fpe2d_point`.
+    fn verdict(&self, p: &Parts, fpe2d_point: Vector2<f64>) -> StepRequirement {
+        let s = &self.settings;
         let r = s.capture.support_radius;
-        let fallback = || {
-            let d = (fpe2d_point - ankle).norm();
-            if d <= r {
-                StepRequirement::NotRequired
-            } else if d <= s.capture.max_step_length {
-                StepRequirement::Step {
-                    location: fpe2d_point,
-                    source: StepSource::Fpe2d,
-                }
-            } else {
-                StepRequirement::NotEnough
-            }
-        };
-        let requirement = match sfpe.status {
-            SfpeStatus::OneStep if sfpe.step.step_length <= r => StepRequirement::NotRequired,
+        match p.sfpe.status {
+            SfpeStatus::OneStep if p.sfpe.step.step_length <= r => StepRequirement::NotRequired,
             SfpeStatus::OneStep => StepRequirement::Step {
-                location: sfpe_point,
+                location: p.sfpe_point,
                 source: StepSource::Sfpe,
             },
             SfpeStatus::NoStepNeeded => StepRequirement::NotRequired,
             SfpeStatus::BeyondStepBound => StepRequirement::NotEnough,
-            _ => fallback(),
-        };
-        Ok(StepAdvice {
-            capture_point: xi,
-            capture,
-            fpe2d: f2,
-            fpe2d_point,
-            model: from_cog.model,
-            sfpe,
-            sfpe_point,
-            requirement,
-        })
+            _ => {
+                let d = (fpe2d_point - p.ankle).norm();
+                if d <= r {
+                    StepRequirement::NotRequired
+                } else if d <= s.capture.max_step_length {
+                    StepRequirement::Step {
+                        location: fpe2d_point,
+                        source: StepSource::Fpe2d,
+                    }
+                } else {
+                    StepRequirement::NotEnough
+                }
+            }
+        }
     }
+}
+
+/// Whether the verdict for this SFPE status is the planar FPE's.
+fn falls_back(status: SfpeStatus) -> bool {
+    !matches!(
+        status,
+        SfpeStatus::OneStep | SfpeStatus::NoStepNeeded | SfpeStatus::BeyondStepBound
+    )
+}
+
+/// The advisor's intermediate results for one sample.
+struct Parts {
+    xi: Vector2<f64>,
+    capture: CaptureRegions,
+    ankle: Vector2<f64>,
+    /// Unit direction of the planar FPE's plane (world, horizontal).
+    dir: Vector2<f64>,
+    planar: PlanarState,
+    i_perp: f64,
+    model: RecoveryModel,
+    sfpe: SfpeResult,
+    sfpe_point: Vector2<f64>,
 }

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use crate::impact::{Impact, impact};
-use crate::math::{atan, cos, sin, sqrt, tan};
+use crate::math::{atan, cos, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
 /// Gauss–Legendre nodes and weights on [0, 1], 8 points.
@@ -69,8 +69,8 @@ impl Problem<'_> {
     pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
-        let (sa, ca) = (sin(x.x), cos(x.x));
-        let (sz, cz) = (sin(x.y), cos(x.y));
+        let (sa, ca) = sin_cos(x.x);
+        let (sz, cz) = sin_cos(x.y);
         let t = (sa / (1.0 + ca) / cz).max(self.tan0);
         let c = 1.0 / sqrt(1.0 + t * t);
         let s = t * c;
@@ -94,16 +94,17 @@ impl Problem<'_> {
         let m = sip.mass;
         let sv = [y2.cross(&r_bg), z.cross(&r_bg)];
         let sw = [y2, z];
-        let dot = |i: usize, v: &Vector3<f64>, wv: &Vector3<f64>| {
-            m * sv[i].dot(v) + sw[i].dot(&(iw * wv))
-        };
+        // I_W times each angular velocity once (three products, not six).
+        let (i0, i1, iw_pre) = (iw * sw[0], iw * sw[1], iw * w_pre);
+        let dot =
+            |i: usize, v: &Vector3<f64>, iwv: &Vector3<f64>| m * sv[i].dot(v) + sw[i].dot(iwv);
         let p = Matrix2::new(
-            dot(0, &sv[0], &sw[0]),
-            dot(0, &sv[1], &sw[1]),
-            dot(1, &sv[0], &sw[0]),
-            dot(1, &sv[1], &sw[1]),
+            dot(0, &sv[0], &i0),
+            dot(0, &sv[1], &i1),
+            dot(1, &sv[0], &i0),
+            dot(1, &sv[1], &i1),
         );
-        let rhs = Vector2::new(dot(0, &v_pre, &w_pre), dot(1, &v_pre, &w_pre));
+        let rhs = Vector2::new(dot(0, &v_pre, &iw_pre), dot(1, &v_pre, &iw_pre));
         let Some(u) = crate::impact::solve2(&p, &rhs) else {
             return nan;
         };
