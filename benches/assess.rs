@@ -8,6 +8,8 @@ mod common;
 use core::hint::black_box;
 use core::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
+use poise::zmp::ConvexPolygon;
 use poise::{
     Assessor, AssessorSettings, FrontEndSettings, MarkerFrontEnd, MarkerMap, Preset, Sample,
     Subject,
@@ -113,6 +115,82 @@ fn bench(c: &mut Criterion) {
                 n += usize::from(a.assess(&s).xcom_margin > 0.0);
             }
             black_box(n)
+        })
+    });
+    g.finish();
+    polygon_benches(c, &samples, a.subject());
+}
+
+/// The support-polygon points of each sample as the assessor forms them (heel ± 0.3·foot
+/// width across the foot axis, MT1, MT5, toe; loaded feet, both when none is known).
+fn support_points(samples: &[Sample], subject: &Subject) -> Vec<Vec<Vector2<f64>>> {
+    samples
+        .iter()
+        .map(|s| {
+            let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
+            let mut pts = Vec::new();
+            for f in &s.feet {
+                if !f.contact.loaded().unwrap_or(!any_known) {
+                    continue;
+                }
+                let (Some(h), Some(m1), Some(m5), Some(t)) = (f.heel, f.mt1, f.mt5, f.toe) else {
+                    continue;
+                };
+                let (h, t) = (h.xy(), t.xy());
+                let axis = if (t - h).norm() > 1e-3 {
+                    (t - h).normalize()
+                } else {
+                    Vector2::x()
+                };
+                let lat = Vector2::new(-axis.y, axis.x) * (0.3 * subject.foot_width);
+                pts.extend([h + lat, h - lat, m1.xy(), m5.xy(), t]);
+            }
+            pts
+        })
+        .filter(|p| p.len() >= 3)
+        .collect()
+}
+
+/// The support polygon alone: hull returned by value, hull rebuilt in place, and the three
+/// signed distances the verdict needs, cycling through the treadmill trial's samples.
+fn polygon_benches(c: &mut Criterion, samples: &[Sample], subject: &Subject) {
+    let pts = support_points(samples, subject);
+    let mut g = c.benchmark_group("polygon");
+    g.warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    g.bench_function("hull_per_sample", |b| {
+        let mut i = 0usize;
+        b.iter(|| {
+            i = (i + 1) % pts.len();
+            black_box(ConvexPolygon::<12>::hull(black_box(&pts[i])).map(|p| p.vertices().len()))
+        })
+    });
+    g.bench_function("update_hull_in_place_per_sample", |b| {
+        let mut i = 0usize;
+        let mut t = ConvexPolygon::<12>::default();
+        b.iter(|| {
+            i = (i + 1) % pts.len();
+            black_box(
+                t.update_hull(black_box(&pts[i]))
+                    .map(|()| t.vertices().len()),
+            )
+        })
+    });
+    let polys: Vec<_> = pts
+        .iter()
+        .filter_map(|p| ConvexPolygon::<12>::hull(p).ok())
+        .collect();
+    g.bench_function("three_signed_distances", |b| {
+        let mut i = 0usize;
+        b.iter(|| {
+            i = (i + 1) % polys.len();
+            let (p, s) = (&polys[i], &samples[i]);
+            let c = s.com.xy();
+            black_box(
+                p.signed_distance(&c)
+                    + p.signed_distance(&(c + Vector2::new(0.2, 0.0)))
+                    + p.signed_distance(&s.feet[0].cop.xy()),
+            )
         })
     });
     g.finish();

@@ -25,6 +25,7 @@ pub(super) fn finish(
     s: &Sample,
     st: &SaddleState,
     vel: Vector3<f64>,
+    poly: &super::polygon::Support,
     v: &mut Verdict,
 ) {
     let g = a.settings.saddle.gravity;
@@ -38,16 +39,14 @@ pub(super) fn finish(
     if let Some(z) = zmp {
         v.zmp = arr(z);
     }
-    let polygon = super::polygon::Support::of(s, &a.subject);
-    if let Some(poly) = polygon.as_ref() {
-        if let Some(z) = zmp {
-            v.zmp_margin = poly.signed_distance(z);
-        }
-        if let Some(c) = cop {
-            v.cop_margin = poly.signed_distance(c);
-        }
-        v.capture_margin = poly.signed_distance(st.xcom);
+    // NaN when the polygon could not be formed (no vertices).
+    if let Some(z) = zmp {
+        v.zmp_margin = poly.signed_distance(&z);
     }
+    if let Some(c) = cop {
+        v.cop_margin = poly.signed_distance(&c);
+    }
+    v.capture_margin = poly.signed_distance(&st.xcom);
     let stance = v.phase.stance();
     if let Some(side) = stance {
         swing_landing(a, s, st, side, v);

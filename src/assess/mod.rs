@@ -99,16 +99,17 @@ impl Assessor {
             return Verdict::invalid(s.t, Reason::TimeNotIncreasing);
         }
         self.last_t = Some(s.t);
-        let mut v = match self.evaluate(s) {
-            Ok(v) => v,
-            Err(reason) => Verdict::invalid(s.t, reason),
-        };
+        // Filled in place: the verdict is a few hundred bytes, not worth copying.
+        let mut v = Verdict::invalid(s.t, Reason::XcomInside);
+        if let Err(reason) = self.evaluate(s, &mut v) {
+            v = Verdict::invalid(s.t, reason);
+        }
         v.substitutions = s.substitutions;
         v.missing = s.missing;
         v
     }
 
-    fn evaluate(&mut self, s: &Sample) -> Result<Verdict, Reason> {
+    fn evaluate(&mut self, s: &Sample, v: &mut Verdict) -> Result<(), Reason> {
         if let Some(role) = s.missing.first() {
             return Err(Reason::MissingMarker(role));
         }
@@ -139,8 +140,7 @@ impl Assessor {
                 self.step_width = w;
             }
         }
-        let mut v = Verdict::invalid(s.t, Reason::XcomInside);
-        fill_saddle(&mut v, &state);
+        fill_saddle(v, &state);
         v.phase = phase;
         for side in [Side::Left, Side::Right] {
             let i = side_index(side);
@@ -149,8 +149,10 @@ impl Assessor {
                 *m = sign * (f.cop.y - state.xcom.y);
             }
         }
-        classify::finish(self, s, &state, velocity, &mut v);
-        Ok(v)
+        let mut support = polygon::Support::default();
+        polygon::update(&mut support, s, &self.subject);
+        classify::finish(self, s, &state, velocity, &support, v);
+        Ok(())
     }
 
     /// CoM velocity: the sample's, else a backward difference with the previous sample.

@@ -6,6 +6,9 @@
 //! gives the rectangle of the subject's foot geometry about its extrapolated CoP
 //! (d_h behind, `cop_to_toe` ahead, ± foot width/2), aligned with +x. Loaded feet only;
 //! when no contact is known, both feet.
+//!
+//! The polygon is built in place in the caller's frame (it is a few hundred bytes:
+//! moving it around in `Result`s and `Option`s cost more than building it).
 
 use nalgebra::Vector2;
 use poise_zmp::ConvexPolygon;
@@ -16,34 +19,28 @@ use crate::subject::Subject;
 /// Most hull vertices (two feet × five points, plus slack).
 const MAX_VERTICES: usize = 12;
 
-/// The support polygon of one sample.
-pub(super) struct Support(ConvexPolygon<MAX_VERTICES>);
+/// A support polygon; no vertices when it spans no area (its signed distances are NaN
+/// then).
+pub(super) type Support = ConvexPolygon<MAX_VERTICES>;
 
-impl Support {
-    /// The polygon of the loaded feet, `None` when it spans no area.
-    pub(super) fn of(s: &Sample, subject: &Subject) -> Option<Self> {
-        let mut pts = [Vector2::zeros(); 10];
-        let mut n = 0;
-        let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
-        for f in &s.feet {
-            let loaded = f.contact.loaded().unwrap_or(!any_known);
-            if loaded {
-                for p in foot_points(f, subject) {
-                    if let Some(slot) = pts.get_mut(n) {
-                        *slot = p;
-                        n += 1;
-                    }
+/// Makes `support` the polygon of the loaded feet of `s`.
+pub(super) fn update(support: &mut Support, s: &Sample, subject: &Subject) {
+    let mut pts = [Vector2::zeros(); 10];
+    let mut n = 0;
+    let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
+    for f in &s.feet {
+        let loaded = f.contact.loaded().unwrap_or(!any_known);
+        if loaded {
+            for p in foot_points(f, subject) {
+                if let Some(slot) = pts.get_mut(n) {
+                    *slot = p;
+                    n += 1;
                 }
             }
         }
-        let used = pts.get(..n)?;
-        ConvexPolygon::hull(used).ok().map(Support)
     }
-
-    /// Signed distance of `p` to the border (m, positive inside).
-    pub(super) fn signed_distance(&self, p: Vector2<f64>) -> f64 {
-        self.0.signed_distance(&p)
-    }
+    // An error leaves no vertices: the margins stay NaN.
+    let _ = support.update_hull(pts.get(..n).unwrap_or(&[]));
 }
 
 fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {

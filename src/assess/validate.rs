@@ -10,33 +10,54 @@ fn finite3(v: &Vector3<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Sum of every number the assessment reads: finite exactly when all of them are,
-/// except for overflow of huge finite values, which the slow path then sorts out.
-fn checksum(s: &Sample) -> f64 {
-    let mut sum = s.com.sum() + s.feet[0].cop.sum() + s.feet[1].cop.sum();
-    if let Some(v) = s.com_velocity {
-        sum += v.sum();
-    }
-    if let Some(a) = s.com_acceleration {
-        sum += a.sum();
-    }
-    for f in &s.feet {
-        for p in [f.heel, f.mt1, f.mt5, f.toe].into_iter().flatten() {
-            sum += p.sum();
-        }
+/// The exponent bits of an `f64`: all set exactly for NaN and ±∞.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+
+/// Zero when `x` is NaN or ±∞, non-zero otherwise (the exponent bits it lacks).
+#[inline]
+fn finite_bits(x: f64) -> u64 {
+    !x.to_bits() & EXPONENT
+}
+
+#[inline]
+fn finite_bits3(v: &Vector3<f64>) -> u64 {
+    finite_bits(v.x).min(finite_bits(v.y)).min(finite_bits(v.z))
+}
+
+#[inline]
+fn finite_bits3_opt(v: &Option<Vector3<f64>>) -> u64 {
+    v.as_ref().map_or(EXPONENT, finite_bits3)
+}
+
+/// `true` when every number the assessment reads is finite. An integer minimum over
+/// the exponent bits rather than a sum of the values: exact (no overflow) and
+/// associative, so the compiler need not chain ~50 dependent additions.
+fn all_finite(s: &Sample) -> bool {
+    let [l, r] = &s.feet;
+    let mut m = finite_bits3(&s.com)
+        .min(finite_bits3(&l.cop))
+        .min(finite_bits3(&r.cop))
+        .min(finite_bits3_opt(&s.com_velocity))
+        .min(finite_bits3_opt(&s.com_acceleration));
+    for f in [l, r] {
+        m = m
+            .min(finite_bits3_opt(&f.heel))
+            .min(finite_bits3_opt(&f.mt1))
+            .min(finite_bits3_opt(&f.mt5))
+            .min(finite_bits3_opt(&f.toe));
     }
     if let Some(c) = s.cop {
-        sum += c.sum();
+        m = m.min(finite_bits(c.x)).min(finite_bits(c.y));
     }
     for p in s.plates.iter().flatten() {
-        sum += p.force.sum();
+        m = m.min(finite_bits3(&p.force));
     }
-    sum
+    m != 0
 }
 
 /// Checks the parts of `s` every assessment needs.
 pub(super) fn sample(s: &Sample, max_speed: f64) -> Result<(), Reason> {
-    if checksum(s).is_finite() {
+    if all_finite(s) {
         let too_fast = s
             .com_velocity
             .is_some_and(|v| v.norm_squared() > max_speed * max_speed);

@@ -39,6 +39,7 @@ pub mod error;
 pub mod events;
 pub mod expm;
 pub mod foot;
+mod hull;
 mod math;
 #[cfg(feature = "std")]
 pub mod mpc;

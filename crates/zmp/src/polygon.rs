@@ -1,18 +1,89 @@
 //! Convex polygons of fixed capacity: convex hull without allocation, signed distance
 //! to the border (positive inside).
 
+use core::fmt;
+
 use heapless::Vec as HVec;
 use nalgebra::{Isometry2, Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ZmpError;
+use crate::hull::{self, Tolerance};
 use crate::math;
 
 /// A convex polygon with at most `N` vertices, stored counter-clockwise (seen from +z),
 /// no three consecutive vertices collinear. Coordinates in metres, ground plane (TS x, y).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// Fixed capacity, no heap. Each edge's inward unit normal is computed once at
+/// construction, so [`ConvexPolygon::signed_distance`] is dot products inside and one
+/// square root outside. Serialised as its vertices only (the edges are rebuilt on
+/// deserialising); equal when the vertices are.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(from = "Vertices<N>", into = "Vertices<N>")]
 pub struct ConvexPolygon<const N: usize> {
     vertices: HVec<Vector2<f64>, N>,
+    /// The edges of non-zero length (any order: the queries take minima).
+    edges: HVec<Edge, N>,
+}
+
+/// One edge `start → start + along`, with what the distance queries need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Edge {
+    /// Start vertex (m).
+    start: Vector2<f64>,
+    /// End minus start (m).
+    along: Vector2<f64>,
+    /// Unit normal pointing into the polygon (left of `along`).
+    inward: Vector2<f64>,
+    /// |along|² (m², > 0).
+    len2: f64,
+}
+
+/// The serialised form of a [`ConvexPolygon`]: its vertices.
+#[derive(Serialize, Deserialize)]
+#[serde(rename = "ConvexPolygon")]
+struct Vertices<const N: usize> {
+    vertices: HVec<Vector2<f64>, N>,
+}
+
+impl<const N: usize> From<Vertices<N>> for ConvexPolygon<N> {
+    fn from(v: Vertices<N>) -> Self {
+        let mut p = Self {
+            vertices: v.vertices,
+            edges: HVec::new(),
+        };
+        p.cache_edges();
+        p
+    }
+}
+
+impl<const N: usize> From<ConvexPolygon<N>> for Vertices<N> {
+    fn from(p: ConvexPolygon<N>) -> Self {
+        Self {
+            vertices: p.vertices,
+        }
+    }
+}
+
+impl<const N: usize> Default for ConvexPolygon<N> {
+    /// No vertices (not a polygon: a buffer for [`ConvexPolygon::update_hull`]).
+    fn default() -> Self {
+        Self::empty()
+    }
+}
+
+impl<const N: usize> PartialEq for ConvexPolygon<N> {
+    fn eq(&self, other: &Self) -> bool {
+        self.vertices() == other.vertices()
+    }
+}
+
+impl<const N: usize> fmt::Debug for ConvexPolygon<N> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("ConvexPolygon")
+            .field("vertices", &self.vertices())
+            .finish()
+    }
 }
 
 /// 2-D cross product `(b - a) × (c - a)`: positive when `a → b → c` turns left.
@@ -21,75 +92,99 @@ pub(crate) fn orient(a: &Vector2<f64>, b: &Vector2<f64>, c: &Vector2<f64>) -> f6
     (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
 }
 
+/// Consecutive vertex pairs, the last closing the polygon.
+fn pairs(v: &[Vector2<f64>]) -> impl Iterator<Item = (Vector2<f64>, Vector2<f64>)> + '_ {
+    v.iter()
+        .zip(v.iter().skip(1))
+        .map(|(a, b)| (*a, *b))
+        .chain(v.last().copied().zip(v.first().copied()))
+}
+
 impl<const N: usize> ConvexPolygon<N> {
-    /// Convex hull of `points` (gift wrapping, O(n·h), no allocation).
+    /// No vertices (not a polygon: a buffer for [`ConvexPolygon::update_hull`]).
+    fn empty() -> Self {
+        Self {
+            vertices: HVec::new(),
+            edges: HVec::new(),
+        }
+    }
+
+    /// Convex hull of `points`, no allocation: Andrew's monotone chain for up to 16
+    /// points (O(n²) insertion sort, then O(n)), gift wrapping (O(n·h)) beyond.
     ///
-    /// Collinear and duplicate points are dropped. Errors: `NonFinite` for NaN/∞,
-    /// `DegenerateGeometry` when the points span no area, `TooManyVertices` when the
-    /// hull has more than `N` vertices.
+    /// Collinear and duplicate points are dropped (tolerances scaled by the points'
+    /// extent). Errors: `NonFinite` for NaN/∞, `DegenerateGeometry` when the points
+    /// span no area, `TooManyVertices` when the hull has more than `N` vertices.
     pub fn hull(points: &[Vector2<f64>]) -> Result<Self, ZmpError> {
-        if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
-            return Err(ZmpError::NonFinite { what: "points" });
+        let mut p = Self::default();
+        p.update_hull(points)?;
+        Ok(p)
+    }
+
+    /// Makes `self` the convex hull of `points` in place, as [`ConvexPolygon::hull`]
+    /// does (same vertices, same errors) but without moving a polygon: for a support
+    /// polygon rebuilt every sample. After an error `self` has no vertices (its signed
+    /// distances are NaN).
+    pub fn update_hull(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
+        self.clear();
+        let tol = hull::check(points)?;
+        if points.len() <= hull::SMALL {
+            hull::monotone_chain(points, tol, self)?;
+        } else {
+            hull::gift_wrap(points, tol, self)?;
         }
-        let Some(first) = points.first() else {
-            return Err(ZmpError::DegenerateGeometry);
+        self.close_checked(tol)
+    }
+
+    /// Forgets the vertices.
+    pub(crate) fn clear(&mut self) {
+        self.vertices.clear();
+        self.edges.clear();
+    }
+
+    /// Appends a vertex. Errors: `TooManyVertices` beyond `N`.
+    pub(crate) fn push(&mut self, v: Vector2<f64>) -> Result<(), ZmpError> {
+        self.vertices
+            .push(v)
+            .map_err(|_| ZmpError::TooManyVertices { capacity: N })
+    }
+
+    /// Checks that the vertices span an area (at least 3, area > `tol.area`), then
+    /// caches the edges.
+    pub(crate) fn close_checked(&mut self, tol: Tolerance) -> Result<(), ZmpError> {
+        if self.vertices.len() >= 3 && shoelace2(&self.vertices) > 2.0 * tol.area {
+            self.cache_edges();
+            Ok(())
+        } else {
+            self.clear();
+            Err(ZmpError::DegenerateGeometry)
+        }
+    }
+
+    /// Edge vectors and inward unit normals of the vertices as they are (edges of zero
+    /// length left out).
+    fn cache_edges(&mut self) {
+        self.edges.clear();
+        let v = &self.vertices;
+        let Some(mut a) = v.last().copied() else {
+            return;
         };
-        // Scale-aware tolerance for "collinear" and "same point".
-        let (mut lo, mut hi) = (*first, *first);
-        for p in points {
-            lo = lo.inf(p);
-            hi = hi.sup(p);
-        }
-        let extent = (hi - lo).norm();
-        if extent <= 0.0 {
-            return Err(ZmpError::DegenerateGeometry);
-        }
-        let eps_area = extent * extent * 1e-12;
-        let eps_len2 = extent * extent * 1e-24;
-        // Start at the lowest-x (then lowest-y) point: certainly a hull vertex.
-        let mut start = *first;
-        for p in points {
-            if p.x < start.x || (p.x == start.x && p.y < start.y) {
-                start = *p;
+        for &b in v {
+            let along = b - a;
+            let len2 = along.norm_squared();
+            if len2 > 0.0 {
+                // One division per edge, then products.
+                let inv_len = 1.0 / math::sqrt(len2);
+                // One edge per vertex at most: cannot exceed N.
+                let _ = self.edges.push(Edge {
+                    start: a,
+                    along,
+                    inward: Vector2::new(-along.y * inv_len, along.x * inv_len),
+                    len2,
+                });
             }
+            a = b;
         }
-        let mut vertices = HVec::new();
-        let mut current = start;
-        for _ in 0..=points.len() {
-            vertices
-                .push(current)
-                .map_err(|_| ZmpError::TooManyVertices { capacity: N })?;
-            let mut next: Option<Vector2<f64>> = None;
-            for p in points {
-                if (p - current).norm_squared() <= eps_len2 {
-                    continue;
-                }
-                match next {
-                    None => next = Some(*p),
-                    Some(n) => {
-                        let turn = orient(&current, &n, p);
-                        let farther = (p - current).norm_squared() > (n - current).norm_squared();
-                        if turn < -eps_area || (math::abs(turn) <= eps_area && farther) {
-                            next = Some(*p);
-                        }
-                    }
-                }
-            }
-            let Some(n) = next else {
-                return Err(ZmpError::DegenerateGeometry);
-            };
-            if (n - start).norm_squared() <= eps_len2 {
-                let poly = Self { vertices };
-                return if poly.vertices.len() >= 3 && poly.area() > eps_area {
-                    Ok(poly)
-                } else {
-                    Err(ZmpError::DegenerateGeometry)
-                };
-            }
-            current = n;
-        }
-        // Gift wrapping must close within n steps; not closing means numerical trouble.
-        Err(ZmpError::DegenerateGeometry)
     }
 
     /// Vertices, counter-clockwise, metres.
@@ -98,21 +193,19 @@ impl<const N: usize> ConvexPolygon<N> {
         &self.vertices
     }
 
+    fn cached_edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
     /// Edges as `(start, end)` pairs, counter-clockwise, the last closing the polygon.
     pub fn edges(&self) -> impl Iterator<Item = (Vector2<f64>, Vector2<f64>)> + '_ {
-        let v = &self.vertices;
-        v.iter()
-            .zip(v.iter().skip(1).chain(v.iter().take(1)))
-            .map(|(a, b)| (*a, *b))
+        pairs(self.vertices())
     }
 
     /// Area, m² (shoelace formula; positive for the stored CCW order).
     #[must_use]
     pub fn area(&self) -> f64 {
-        0.5 * self
-            .edges()
-            .map(|(a, b)| a.x * b.y - b.x * a.y)
-            .sum::<f64>()
+        0.5 * shoelace2(self.vertices())
     }
 
     /// Area centroid, m.
@@ -129,32 +222,33 @@ impl<const N: usize> ConvexPolygon<N> {
     }
 
     /// Signed distance from `p` to the polygon border, m: positive inside, negative
-    /// outside, zero on the border, continuous everywhere. NaN in, NaN out.
+    /// outside, zero on the border, continuous everywhere. NaN in (or no vertices), NaN
+    /// out.
     ///
     /// Inside a convex polygon the nearest border point lies on the supporting line of
-    /// the nearest edge, so the distance is the smallest edge-line distance; outside it
-    /// is the smallest distance to an edge segment.
+    /// the nearest edge, so the distance is the smallest edge-line distance
+    /// `n_in·(p − a)` (cached unit normals: no square root); outside it is the smallest
+    /// distance to an edge segment, `|d − e·clamp(d·e/|e|², 0, 1)|` with `d = p − a`,
+    /// `e = b − a`, minimised squared, one square root at the end.
     #[must_use]
     pub fn signed_distance(&self, p: &Vector2<f64>) -> f64 {
-        if !(p.x.is_finite() && p.y.is_finite()) {
+        if !(p.x.is_finite() && p.y.is_finite()) || self.edges.is_empty() {
             return f64::NAN;
         }
         let mut min_line = f64::INFINITY;
-        let mut min_seg = f64::INFINITY;
-        for (a, b) in self.edges() {
-            let e = b - a;
-            let len2 = e.norm_squared();
-            if len2 <= 0.0 {
-                continue;
-            }
-            let len = math::sqrt(len2);
-            let d = p - a;
-            let line = (e.x * d.y - e.y * d.x) / len;
-            min_line = min_line.min(line);
-            let t = (d.dot(&e) / len2).clamp(0.0, 1.0);
-            min_seg = min_seg.min((d - e * t).norm());
+        for e in self.cached_edges() {
+            min_line = min_line.min(e.inward.dot(&(p - e.start)));
         }
-        if min_line >= 0.0 { min_line } else { -min_seg }
+        if min_line >= 0.0 {
+            return min_line;
+        }
+        let mut min_seg2 = f64::INFINITY;
+        for e in self.cached_edges() {
+            let d = p - e.start;
+            let t = (d.dot(&e.along) / e.len2).clamp(0.0, 1.0);
+            min_seg2 = min_seg2.min((d - e.along * t).norm_squared());
+        }
+        -math::sqrt(min_seg2)
     }
 
     /// `true` when `p` is inside or on the border.
@@ -166,12 +260,12 @@ impl<const N: usize> ConvexPolygon<N> {
     /// The same polygon moved by a rigid motion of the ground plane.
     #[must_use]
     pub fn transformed(&self, iso: &Isometry2<f64>) -> Self {
-        let mut vertices = HVec::new();
-        for v in &self.vertices {
-            // Same count as before: cannot exceed N.
-            let _ = vertices.push((iso * Point2::from(*v)).coords);
+        let mut moved = self.clone();
+        for v in moved.vertices.iter_mut() {
+            *v = (iso * Point2::from(*v)).coords;
         }
-        Self { vertices }
+        moved.cache_edges();
+        moved
     }
 
     /// Half-planes `n·p ≤ d` (outward unit normal `n`, offset `d`, m) whose intersection
@@ -196,4 +290,9 @@ impl<const N: usize> ConvexPolygon<N> {
         }
         Ok(n)
     }
+}
+
+/// Twice the signed area of the polygon `v` (m², shoelace; positive counter-clockwise).
+fn shoelace2(v: &[Vector2<f64>]) -> f64 {
+    pairs(v).map(|(a, b)| a.x * b.y - b.x * a.y).sum()
 }

@@ -1,0 +1,177 @@
+//! Convex hulls of small point sets without allocation: Andrew's monotone chain on
+//! stack buffers for up to [`SMALL`] points, gift wrapping (no buffer) beyond.
+//!
+//! Both drop duplicate and collinear points with the same scale-aware tolerance
+//! ([`Tolerance`]) and give the vertices counter-clockwise from the lowest-x (then
+//! lowest-y) point; `tests/polygon_hull.rs` checks them against each other and against
+//! a brute-force hull.
+
+use nalgebra::Vector2;
+
+use crate::error::ZmpError;
+use crate::math;
+use crate::polygon::{ConvexPolygon, orient};
+
+/// Most points the monotone chain sorts on the stack (bigger inputs are gift-wrapped).
+pub(crate) const SMALL: usize = 16;
+
+/// "Collinear" and "same point" thresholds from the points' extent L (the diagonal of
+/// their bounding box, m): area L²·10⁻¹² (m², of the parallelogram `orient` measures),
+/// squared length L²·10⁻²⁴.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tolerance {
+    pub(crate) area: f64,
+    pub(crate) len2: f64,
+}
+
+/// The tolerance of `points` after checking them. Errors: `NonFinite` for NaN/∞,
+/// `DegenerateGeometry` for no points or all in one place.
+pub(crate) fn check(points: &[Vector2<f64>]) -> Result<Tolerance, ZmpError> {
+    let Some(first) = points.first() else {
+        return Err(ZmpError::DegenerateGeometry);
+    };
+    let (mut lo, mut hi) = (*first, *first);
+    for p in points {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return Err(ZmpError::NonFinite { what: "points" });
+        }
+        lo.x = if p.x < lo.x { p.x } else { lo.x };
+        lo.y = if p.y < lo.y { p.y } else { lo.y };
+        hi.x = if p.x > hi.x { p.x } else { hi.x };
+        hi.y = if p.y > hi.y { p.y } else { hi.y };
+    }
+    let extent2 = (hi - lo).norm_squared();
+    if extent2 > 0.0 && extent2.is_finite() {
+        Ok(Tolerance {
+            area: extent2 * 1e-12,
+            len2: extent2 * 1e-24,
+        })
+    } else {
+        Err(ZmpError::DegenerateGeometry)
+    }
+}
+
+/// `a` before `b` in (x, y) lexicographic order.
+#[inline]
+pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
+    a.x < b.x || (a.x == b.x && a.y < b.y)
+}
+
+/// Monotone chain (Andrew 1979) of at most [`SMALL`] finite points: pushes the hull
+/// vertices into `poly` (emptied first), counter-clockwise from the lowest-x (then
+/// lowest-y) point. Errors: `TooManyVertices`.
+///
+/// Insertion sort by (x, y), then the lower chain left to right and the upper chain
+/// right to left, each popping while the last turn is not a strict left turn
+/// (orient ≤ tolerance counts as collinear, which also drops near-duplicates). The
+/// buffers are coordinate arrays of power-of-two length indexed through a mask, so
+/// every access is in bounds by construction (no bounds checks in the loops).
+pub(crate) fn monotone_chain<const N: usize>(
+    points: &[Vector2<f64>],
+    tol: Tolerance,
+    poly: &mut ConvexPolygon<N>,
+) -> Result<(), ZmpError> {
+    const S: usize = SMALL - 1;
+    const C: usize = 2 * SMALL - 1;
+    let mut xs = [0.0; SMALL];
+    let mut ys = [0.0; SMALL];
+    let mut n = 0usize;
+    for p in points.iter().take(SMALL) {
+        // Insert p keeping the first n ordered (stable: equal points keep their order).
+        let mut i = n;
+        while i > 0 {
+            let (x, y) = (xs[(i - 1) & S], ys[(i - 1) & S]);
+            if !(p.x < x || (p.x == x && p.y < y)) {
+                break;
+            }
+            xs[i & S] = x;
+            ys[i & S] = y;
+            i -= 1;
+        }
+        xs[i & S] = p.x;
+        ys[i & S] = p.y;
+        n += 1;
+    }
+    // Lower chain then upper chain: at most 2n − 1 ≤ 31 entries.
+    let mut cx = [0.0; 2 * SMALL];
+    let mut cy = [0.0; 2 * SMALL];
+    let mut k = 0usize;
+    let mut add = |k: &mut usize, floor: usize, px: f64, py: f64| {
+        while *k >= floor + 2 {
+            let (ax, ay) = (cx[(*k - 2) & C], cy[(*k - 2) & C]);
+            let (bx, by) = (cx[(*k - 1) & C], cy[(*k - 1) & C]);
+            // orient(a, b, p), as in `polygon::orient`.
+            if (bx - ax) * (py - ay) - (by - ay) * (px - ax) > tol.area {
+                break;
+            }
+            *k -= 1;
+        }
+        cx[*k & C] = px;
+        cy[*k & C] = py;
+        *k += 1;
+    };
+    for i in 0..n {
+        add(&mut k, 0, xs[i & S], ys[i & S]);
+    }
+    // The upper chain may not pop into the lower one: it starts from its last point.
+    let floor = k.saturating_sub(1);
+    for i in (0..n.saturating_sub(1)).rev() {
+        add(&mut k, floor, xs[i & S], ys[i & S]);
+    }
+    // The last entry is the first point again.
+    poly.clear();
+    for i in 0..k.saturating_sub(1) {
+        poly.push(Vector2::new(cx[i & C], cy[i & C]))?;
+    }
+    Ok(())
+}
+
+/// Gift wrapping (Jarvis march), O(n·h), no buffer, for any number of finite points:
+/// pushes the hull vertices into `poly` (emptied first), counter-clockwise from the
+/// lowest-x (then lowest-y) point. Errors: `TooManyVertices`, `DegenerateGeometry`.
+pub(crate) fn gift_wrap<const N: usize>(
+    points: &[Vector2<f64>],
+    tol: Tolerance,
+    poly: &mut ConvexPolygon<N>,
+) -> Result<(), ZmpError> {
+    let Some(first) = points.first() else {
+        return Err(ZmpError::DegenerateGeometry);
+    };
+    // Start at the lowest-x (then lowest-y) point: certainly a hull vertex.
+    let mut start = *first;
+    for p in points {
+        if before(p, &start) {
+            start = *p;
+        }
+    }
+    poly.clear();
+    let mut current = start;
+    for _ in 0..=points.len() {
+        poly.push(current)?;
+        let mut next: Option<Vector2<f64>> = None;
+        for p in points {
+            if (p - current).norm_squared() <= tol.len2 {
+                continue;
+            }
+            match next {
+                None => next = Some(*p),
+                Some(n) => {
+                    let turn = orient(&current, &n, p);
+                    let farther = (p - current).norm_squared() > (n - current).norm_squared();
+                    if turn < -tol.area || (math::abs(turn) <= tol.area && farther) {
+                        next = Some(*p);
+                    }
+                }
+            }
+        }
+        let Some(n) = next else {
+            return Err(ZmpError::DegenerateGeometry);
+        };
+        if (n - start).norm_squared() <= tol.len2 {
+            return Ok(());
+        }
+        current = n;
+    }
+    // Gift wrapping must close within n steps; not closing means numerical trouble.
+    Err(ZmpError::DegenerateGeometry)
+}
