@@ -125,7 +125,7 @@ pub const fn row_support(row: usize) -> usize {
 /// The sign of joint j's effect: stance-leg joints are traversed against their
 /// anatomical direction, so they turn the pelvis by −θ̇.
 #[inline]
-fn column_sign(j: usize) -> f64 {
+pub(crate) fn column_sign(j: usize) -> f64 {
     if (3..=8).contains(&j) { -1.0 } else { 1.0 }
 }
 
