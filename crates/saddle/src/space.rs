@@ -64,6 +64,10 @@ pub struct SaddleState {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SaddleSpace {
     settings: SaddleSettings,
+    /// 1/g (s²/m), so 1/ω0 = sqrt(l·(1/g)) costs no division per sample. Derived from
+    /// `settings`, so not serialised.
+    #[serde(skip)]
+    inv_gravity: f64,
 }
 
 impl SaddleSpace {
@@ -73,7 +77,10 @@ impl SaddleSpace {
     /// The first invalid field of `settings`.
     pub fn new(settings: SaddleSettings) -> Result<Self, SettingsError> {
         settings.validate()?;
-        Ok(Self { settings })
+        Ok(Self {
+            settings,
+            inv_gravity: 1.0 / settings.gravity,
+        })
     }
 
     /// The settings in use.
@@ -177,8 +184,10 @@ pub struct Margins {
 impl Default for SaddleSpace {
     /// A space with [`SaddleSettings::default`].
     fn default() -> Self {
+        let settings = SaddleSettings::default();
         Self {
-            settings: SaddleSettings::default(),
+            settings,
+            inv_gravity: 1.0 / settings.gravity,
         }
     }
 }

@@ -56,16 +56,15 @@ impl SaddleSpace {
     /// The arithmetic of [`SaddleSpace::stability`], without a check.
     #[inline(always)]
     fn unchecked(&self, input: &SaddleInput) -> Stability {
-        let g = self.settings.gravity;
         let (l_left, l_right) = match self.settings.xcom_length {
             XcomLength::SupportLeg => (input.h_left, input.h_right),
             XcomLength::ComHeight => (input.com.z, input.com.z),
             XcomLength::Fixed(l) => (l, l),
         };
         // 1/ω0 = sqrt(l/g) of both sides, ahead of knowing the CoM's side: the XCoM then
-        // does not wait for a division and a root after the CoM is in SS.
-        let inv_omega0_left = math::sqrt(l_left / g);
-        let inv_omega0_right = math::sqrt(l_right / g);
+        // does not wait for a root after the CoM is in SS.
+        let inv_omega0_left = math::sqrt(l_left * self.inv_gravity);
+        let inv_omega0_right = math::sqrt(l_right * self.inv_gravity);
         let frame = SaddleFrame::unchecked(input.left, input.right, input.h_left, input.h_right);
         let c_ss = frame.to_saddle(input.com.xy());
         let v_ss = frame.to_saddle_vector(input.com_velocity.xy());
