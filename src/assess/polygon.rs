@@ -47,9 +47,14 @@ fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
     let cop = f.cop.xy();
     let toe = f.toe.map(|t| t.xy());
     let heel = f.heel.map(|h| h.xy());
+    // One square root: `normalize` would take the norm again.
     let axis = match (heel, toe) {
-        (Some(h), Some(t)) if (t - h).norm() > 1e-3 => (t - h).normalize(),
-        _ => Vector2::new(1.0, 0.0),
+        (Some(h), Some(t)) => {
+            let d = t - h;
+            let len = d.norm();
+            if len > 1e-3 { d / len } else { Vector2::x() }
+        }
+        _ => Vector2::x(),
     };
     let lateral = Vector2::new(-axis.y, axis.x);
     let half_w = 0.5 * subject.foot_width;

@@ -10,54 +10,34 @@ fn finite3(v: &Vector3<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// The exponent bits of an `f64`: all set exactly for NaN and ±∞.
-const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-
-/// Zero when `x` is NaN or ±∞, non-zero otherwise (the exponent bits it lacks).
-#[inline]
-fn finite_bits(x: f64) -> u64 {
-    !x.to_bits() & EXPONENT
+fn sum3(v: &Vector3<f64>) -> f64 {
+    v.x + v.y + v.z
 }
 
-#[inline]
-fn finite_bits3(v: &Vector3<f64>) -> u64 {
-    finite_bits(v.x).min(finite_bits(v.y)).min(finite_bits(v.z))
+fn sum3_opt(v: &Option<Vector3<f64>>) -> f64 {
+    v.as_ref().map_or(0.0, sum3)
 }
 
-#[inline]
-fn finite_bits3_opt(v: &Option<Vector3<f64>>) -> u64 {
-    v.as_ref().map_or(EXPONENT, finite_bits3)
-}
-
-/// `true` when every number the assessment reads is finite. An integer minimum over
-/// the exponent bits rather than a sum of the values: exact (no overflow) and
-/// associative, so the compiler need not chain ~50 dependent additions.
-fn all_finite(s: &Sample) -> bool {
+/// Sum of every number the assessment reads: finite exactly when all of them are,
+/// except for overflow of huge finite values, which the slow path then sorts out.
+/// Summed in independent groups so the additions do not form one long dependency chain.
+fn checksum(s: &Sample) -> f64 {
     let [l, r] = &s.feet;
-    let mut m = finite_bits3(&s.com)
-        .min(finite_bits3(&l.cop))
-        .min(finite_bits3(&r.cop))
-        .min(finite_bits3_opt(&s.com_velocity))
-        .min(finite_bits3_opt(&s.com_acceleration));
-    for f in [l, r] {
-        m = m
-            .min(finite_bits3_opt(&f.heel))
-            .min(finite_bits3_opt(&f.mt1))
-            .min(finite_bits3_opt(&f.mt5))
-            .min(finite_bits3_opt(&f.toe));
-    }
-    if let Some(c) = s.cop {
-        m = m.min(finite_bits(c.x)).min(finite_bits(c.y));
-    }
+    let body = sum3(&s.com) + sum3_opt(&s.com_velocity) + sum3_opt(&s.com_acceleration);
+    let cops = sum3(&l.cop) + sum3(&r.cop);
+    let foot = |f: &crate::sample::FootSample| {
+        (sum3_opt(&f.heel) + sum3_opt(&f.mt1)) + (sum3_opt(&f.mt5) + sum3_opt(&f.toe))
+    };
+    let mut plates = s.cop.map_or(0.0, |c| c.x + c.y);
     for p in s.plates.iter().flatten() {
-        m = m.min(finite_bits3(&p.force));
+        plates += sum3(&p.force);
     }
-    m != 0
+    (body + cops) + (foot(l) + foot(r)) + plates
 }
 
 /// Checks the parts of `s` every assessment needs.
 pub(super) fn sample(s: &Sample, max_speed: f64) -> Result<(), Reason> {
-    if all_finite(s) {
+    if checksum(s).is_finite() {
         let too_fast = s
             .com_velocity
             .is_some_and(|v| v.norm_squared() > max_speed * max_speed);

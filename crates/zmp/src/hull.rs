@@ -40,7 +40,12 @@ pub(crate) fn check(points: &[Vector2<f64>]) -> Result<Tolerance, ZmpError> {
         hi.x = if p.x > hi.x { p.x } else { hi.x };
         hi.y = if p.y > hi.y { p.y } else { hi.y };
     }
-    let extent2 = (hi - lo).norm_squared();
+    tolerance((hi - lo).norm_squared())
+}
+
+/// The tolerance for a squared extent `extent2` (m²). Errors: `DegenerateGeometry`
+/// for none.
+fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
     if extent2 > 0.0 && extent2.is_finite() {
         Ok(Tolerance {
             area: extent2 * 1e-12,
@@ -57,9 +62,10 @@ pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
     a.x < b.x || (a.x == b.x && a.y < b.y)
 }
 
-/// Monotone chain (Andrew 1979) of at most [`SMALL`] finite points: pushes the hull
-/// vertices into `poly` (emptied first), counter-clockwise from the lowest-x (then
-/// lowest-y) point. Errors: `TooManyVertices`.
+/// Monotone chain (Andrew 1979) of at most [`SMALL`] points: pushes the hull vertices
+/// into `poly` (emptied first), counter-clockwise from the lowest-x (then lowest-y)
+/// point, and returns the tolerance used. Errors as [`check`] (checked while sorting),
+/// and `TooManyVertices`.
 ///
 /// Insertion sort by (x, y), then the lower chain left to right and the upper chain
 /// right to left, each popping while the last turn is not a strict left turn
@@ -68,15 +74,20 @@ pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
 /// every access is in bounds by construction (no bounds checks in the loops).
 pub(crate) fn monotone_chain<const N: usize>(
     points: &[Vector2<f64>],
-    tol: Tolerance,
     poly: &mut ConvexPolygon<N>,
-) -> Result<(), ZmpError> {
+) -> Result<Tolerance, ZmpError> {
     const S: usize = SMALL - 1;
     const C: usize = 2 * SMALL - 1;
     let mut xs = [0.0; SMALL];
     let mut ys = [0.0; SMALL];
     let mut n = 0usize;
+    let (mut y_lo, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for p in points.iter().take(SMALL) {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return Err(ZmpError::NonFinite { what: "points" });
+        }
+        y_lo = if p.y < y_lo { p.y } else { y_lo };
+        y_hi = if p.y > y_hi { p.y } else { y_hi };
         // Insert p keeping the first n ordered (stable: equal points keep their order).
         let mut i = n;
         while i > 0 {
@@ -92,23 +103,34 @@ pub(crate) fn monotone_chain<const N: usize>(
         ys[i & S] = p.y;
         n += 1;
     }
+    // The same tolerance as `check`: the bounding box is x from the first to the last
+    // sorted point, y from y_lo to y_hi.
+    let (Some(x_lo), Some(x_hi)) = (xs.first(), n.checked_sub(1).map(|i| xs[i & S])) else {
+        return Err(ZmpError::DegenerateGeometry);
+    };
+    let tol = tolerance((x_hi - x_lo) * (x_hi - x_lo) + (y_hi - y_lo) * (y_hi - y_lo))?;
     // Lower chain then upper chain: at most 2n − 1 ≤ 31 entries.
     let mut cx = [0.0; 2 * SMALL];
     let mut cy = [0.0; 2 * SMALL];
     let mut k = 0usize;
+    // The two top entries of the chain, kept in registers: a = chain[k − 2],
+    // b = chain[k − 1] (meaningless while k is smaller).
+    let (mut ax, mut ay, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0);
     let mut add = |k: &mut usize, floor: usize, px: f64, py: f64| {
         while *k >= floor + 2 {
-            let (ax, ay) = (cx[(*k - 2) & C], cy[(*k - 2) & C]);
-            let (bx, by) = (cx[(*k - 1) & C], cy[(*k - 1) & C]);
             // orient(a, b, p), as in `polygon::orient`.
             if (bx - ax) * (py - ay) - (by - ay) * (px - ax) > tol.area {
                 break;
             }
             *k -= 1;
+            (bx, by) = (ax, ay);
+            let below = (*k).wrapping_sub(2) & C;
+            (ax, ay) = (cx[below], cy[below]);
         }
         cx[*k & C] = px;
         cy[*k & C] = py;
         *k += 1;
+        (ax, ay, bx, by) = (bx, by, px, py);
     };
     for i in 0..n {
         add(&mut k, 0, xs[i & S], ys[i & S]);
@@ -123,7 +145,7 @@ pub(crate) fn monotone_chain<const N: usize>(
     for i in 0..k.saturating_sub(1) {
         poly.push(Vector2::new(cx[i & C], cy[i & C]))?;
     }
-    Ok(())
+    Ok(tol)
 }
 
 /// Gift wrapping (Jarvis march), O(n·h), no buffer, for any number of finite points:

@@ -52,7 +52,7 @@ impl<const N: usize> From<Vertices<N>> for ConvexPolygon<N> {
             vertices: v.vertices,
             edges: HVec::new(),
         };
-        p.cache_edges();
+        let _ = p.cache_edges();
         p
     }
 }
@@ -127,12 +127,13 @@ impl<const N: usize> ConvexPolygon<N> {
     /// distances are NaN).
     pub fn update_hull(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         self.clear();
-        let tol = hull::check(points)?;
-        if points.len() <= hull::SMALL {
-            hull::monotone_chain(points, tol, self)?;
+        let tol = if points.len() <= hull::SMALL {
+            hull::monotone_chain(points, self)?
         } else {
+            let tol = hull::check(points)?;
             hull::gift_wrap(points, tol, self)?;
-        }
+            tol
+        };
         self.close_checked(tol)
     }
 
@@ -149,11 +150,11 @@ impl<const N: usize> ConvexPolygon<N> {
             .map_err(|_| ZmpError::TooManyVertices { capacity: N })
     }
 
-    /// Checks that the vertices span an area (at least 3, area > `tol.area`), then
-    /// caches the edges.
+    /// Caches the edges, then checks that the vertices span an area (at least 3,
+    /// area > `tol.area`); empties the polygon when not.
     pub(crate) fn close_checked(&mut self, tol: Tolerance) -> Result<(), ZmpError> {
-        if self.vertices.len() >= 3 && shoelace2(&self.vertices) > 2.0 * tol.area {
-            self.cache_edges();
+        let twice_area = self.cache_edges();
+        if self.vertices.len() >= 3 && twice_area > 2.0 * tol.area {
             Ok(())
         } else {
             self.clear();
@@ -162,14 +163,16 @@ impl<const N: usize> ConvexPolygon<N> {
     }
 
     /// Edge vectors and inward unit normals of the vertices as they are (edges of zero
-    /// length left out).
-    fn cache_edges(&mut self) {
+    /// length left out); returns twice the signed area (shoelace, m²) on the way.
+    fn cache_edges(&mut self) -> f64 {
         self.edges.clear();
         let v = &self.vertices;
         let Some(mut a) = v.last().copied() else {
-            return;
+            return 0.0;
         };
+        let mut twice_area = 0.0;
         for &b in v {
+            twice_area += a.x * b.y - b.x * a.y;
             let along = b - a;
             let len2 = along.norm_squared();
             if len2 > 0.0 {
@@ -185,6 +188,7 @@ impl<const N: usize> ConvexPolygon<N> {
             }
             a = b;
         }
+        twice_area
     }
 
     /// Vertices, counter-clockwise, metres.
@@ -235,9 +239,13 @@ impl<const N: usize> ConvexPolygon<N> {
         if !(p.x.is_finite() && p.y.is_finite()) || self.edges.is_empty() {
             return f64::NAN;
         }
+        // Plain `<` minima (one instruction each): the values are finite for a hull
+        // of finite points, and a NaN (a deserialised NaN vertex) is skipped, as
+        // `f64::min` would.
         let mut min_line = f64::INFINITY;
         for e in self.cached_edges() {
-            min_line = min_line.min(e.inward.dot(&(p - e.start)));
+            let line = e.inward.dot(&(p - e.start));
+            min_line = if line < min_line { line } else { min_line };
         }
         if min_line >= 0.0 {
             return min_line;
@@ -245,8 +253,11 @@ impl<const N: usize> ConvexPolygon<N> {
         let mut min_seg2 = f64::INFINITY;
         for e in self.cached_edges() {
             let d = p - e.start;
-            let t = (d.dot(&e.along) / e.len2).clamp(0.0, 1.0);
-            min_seg2 = min_seg2.min((d - e.along * t).norm_squared());
+            let t = d.dot(&e.along) / e.len2;
+            let t = if t > 0.0 { t } else { 0.0 };
+            let t = if t < 1.0 { t } else { 1.0 };
+            let seg2 = (d - e.along * t).norm_squared();
+            min_seg2 = if seg2 < min_seg2 { seg2 } else { min_seg2 };
         }
         -math::sqrt(min_seg2)
     }
@@ -264,7 +275,7 @@ impl<const N: usize> ConvexPolygon<N> {
         for v in moved.vertices.iter_mut() {
             *v = (iso * Point2::from(*v)).coords;
         }
-        moved.cache_edges();
+        let _ = moved.cache_edges();
         moved
     }
 
