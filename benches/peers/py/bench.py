@@ -64,6 +64,13 @@ def numpy_margins(left, right, h, com, vel, dh=0.10):
     return xcom, margin, mos_l, mos_r
 
 
+def fpe_calls(v):
+    """Samples whose verdict asked the FPE (src/assess/classify.rs): the XCoM outside the
+    BoS and no step under way (eq. 7 landing) that covers it."""
+    asked = (v["xcom_margin"] < 0) & ~(v["landing_margin"] >= 0)
+    return int(asked.sum()), float(asked.mean())
+
+
 def synthetic(n):
     t = np.arange(n) * 0.01
     g = poise.gait_trajectory(t)
@@ -77,9 +84,18 @@ def main() -> int:
     t, com, vel, left, right = synthetic(n)
     h = poise.default_settings("gait")["leg_length"]
     rows = []
-    tb, tm, v = best(lambda: poise.assess(t, com, left, right, com_velocity=vel,
-                                          subject={"leg_length_left": h, "leg_length_right": h}))
+    subject = {"leg_length_left": h, "leg_length_right": h}
+    tb, tm, v = best(lambda: poise.assess(t, com, left, right, com_velocity=vel, subject=subject))
     rows.append(("poise.assess walking (full verdict, FPE/SFPE)", n, tb, tm))
+    fpe = {"walking": fpe_calls(v)}
+    # The same walk with the generator's stance as contacts (counted, not timed): the
+    # Assessor then knows the step under way (eq. 7), but the generator's swing foot is
+    # already at its eq. 7 landing, so that step covers no more than the BoS does.
+    on, off = np.full(n, 2), np.full(n, 1)
+    st = poise.gait_trajectory(t)["stance"]
+    vc = poise.assess(t, com, left, right, com_velocity=vel, subject=subject,
+                      left_contact=np.where(st == 0, on, off), right_contact=np.where(st == 1, on, off))
+    fpe["walking, stance as contacts"] = fpe_calls(vc)
     stand = np.tile([0.0, 0.0, 0.95], (n, 1))
     sl, sr = np.tile([0.0, 0.1, 0.0], (n, 1)), np.tile([0.0, -0.1, 0.0], (n, 1))
     tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=np.zeros_like(stand)))
@@ -88,6 +104,8 @@ def main() -> int:
     rows.append(("poise.saddle_evaluate (frame, U, XCoM, margins)", n, ts, tsm))
     tn, tnm, (xc, marg, ml, mr) = best(lambda: numpy_margins(left[:, :2], right[:, :2], h, com, vel))
     rows.append(("plain numpy (frame, XCoM, BoS margin, MoS ML)", n, tn, tnm))
+    for k, (c, share) in fpe.items():
+        print(f"FPE: {k}: {c} of {n} samples ask the foot placement estimator ({100 * share:.1f} %)")
     err_x = np.nanmax(np.abs(xc - s["xcom"]))
     err_m = np.nanmax(np.abs(marg - s["xcom_margin"]))
     print(f"check: max |XCoM numpy - poise| = {err_x:.2e} m, max |margin numpy - poise| = {err_m:.2e} m")
