@@ -12,7 +12,7 @@
 //! [`decode`] reads either back into a [`VerdictMsg`].
 
 mod cdr;
-mod json;
+pub(crate) mod json;
 
 pub use cdr::{VERDICT_ROS2MSG, decode_cdr, encode_cdr};
 pub use json::write_json;

@@ -10,7 +10,7 @@ use poise::zmp::ConvexPolygon;
 use poise::{FootSample, Sample, Subject, Verdict};
 
 /// Points on each circular arc of the BoS outline (per half).
-pub const ARC_POINTS: usize = 16;
+pub const ARC_POINTS: usize = 12;
 
 /// Most vertices of a support polygon (two feet × five points, plus slack).
 pub const POLYGON_VERTICES: usize = 12;

@@ -6,13 +6,18 @@
 //! - `poise/support`: the support polygon, the convex hull of the loaded feet (orange).
 //!
 //! An entity with nothing to draw (invalid input, feet together) is sent empty, so the
-//! previous outline does not linger. Buffers are reused: writing an update does not
-//! allocate once they have grown.
+//! previous outline does not linger. Coordinates are rounded to 0.1 mm. Buffers are
+//! reused: writing an update does not allocate once they have grown.
 
 use nalgebra::Vector2;
 use poise::saddle::BaseOfSupport;
 use poise::{Sample, Subject, Verdict, VerdictClass};
+#[cfg(test)]
 use serde::Serialize;
+
+mod json;
+#[cfg(test)]
+mod tests;
 
 use super::geometry::{bos_outline, saddle_frame, support_polygon};
 use crate::schema::Time;
@@ -75,7 +80,8 @@ pub fn class_rgb(c: VerdictClass) -> [f64; 3] {
     }
 }
 
-#[derive(Serialize, Clone, Copy)]
+#[cfg_attr(test, derive(Serialize))]
+#[derive(Clone, Copy)]
 struct Rgba {
     r: f64,
     g: f64,
@@ -83,24 +89,32 @@ struct Rgba {
     a: f64,
 }
 
-#[derive(Serialize, Clone, Copy)]
+#[cfg_attr(test, derive(Serialize))]
+#[derive(Clone, Copy)]
 struct Xyz {
     x: f64,
     y: f64,
     z: f64,
 }
 
+/// A scene coordinate rounded to 0.1 mm: the scene is for the eye (the verdict keeps
+/// full precision), and short numbers halve the JSON a scene update costs.
+fn r4(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
 impl Xyz {
     fn ground(p: Vector2<f64>) -> Self {
         Self {
-            x: p.x,
-            y: p.y,
+            x: r4(p.x),
+            y: r4(p.y),
             z: 0.0,
         }
     }
 }
 
-#[derive(Serialize, Clone, Copy)]
+#[cfg_attr(test, derive(Serialize))]
+#[derive(Clone, Copy)]
 struct Quat {
     x: f64,
     y: f64,
@@ -108,22 +122,27 @@ struct Quat {
     w: f64,
 }
 
-#[derive(Serialize, Clone, Copy)]
+#[cfg_attr(test, derive(Serialize))]
+#[derive(Clone, Copy)]
 struct Pose {
     position: Xyz,
     orientation: Quat,
 }
 
-#[derive(Serialize)]
+#[cfg_attr(test, derive(Serialize))]
 struct SpherePrim {
     pose: Pose,
     size: Xyz,
     color: Rgba,
 }
 
-#[derive(Serialize)]
+#[cfg_attr(test, derive(Serialize))]
+#[cfg_attr(
+    not(test),
+    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+)]
 struct LinePrim<'a> {
-    #[serde(rename = "type")]
+    #[cfg_attr(test, serde(rename = "type"))]
     kind: u8,
     pose: Pose,
     thickness: f64,
@@ -134,13 +153,17 @@ struct LinePrim<'a> {
     indices: [u32; 0],
 }
 
-#[derive(Serialize)]
+#[cfg_attr(test, derive(Serialize))]
 struct KeyValue {
     key: &'static str,
     value: &'static str,
 }
 
-#[derive(Serialize)]
+#[cfg_attr(test, derive(Serialize))]
+#[cfg_attr(
+    not(test),
+    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+)]
 struct Entity<'a> {
     timestamp: Time,
     frame_id: &'static str,
@@ -158,7 +181,11 @@ struct Entity<'a> {
     lines: &'a [LinePrim<'a>],
 }
 
-#[derive(Serialize)]
+#[cfg_attr(test, derive(Serialize))]
+#[cfg_attr(
+    not(test),
+    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+)]
 struct SceneUpdate<'a> {
     deletions: [u8; 0],
     entities: [Entity<'a>; 3],
@@ -194,9 +221,9 @@ fn sphere(p: [f64; 3], d: f64, rgb: [f64; 3]) -> Option<SpherePrim> {
     p.iter().all(|c| c.is_finite()).then(|| SpherePrim {
         pose: Pose {
             position: Xyz {
-                x: p[0],
-                y: p[1],
-                z: p[2],
+                x: r4(p[0]),
+                y: r4(p[1]),
+                z: r4(p[2]),
             },
             orientation: IDENTITY.orientation,
         },
@@ -226,6 +253,9 @@ pub struct SceneWriter {
     bos: Vec<Xyz>,
     support: Vec<Xyz>,
     outline: Vec<Vector2<f64>>,
+    /// Tests: the same update by serde_json, to compare.
+    #[cfg(test)]
+    check: Option<Vec<u8>>,
 }
 
 impl std::fmt::Debug for SceneWriter {
@@ -333,6 +363,12 @@ impl SceneWriter {
                 ),
             ],
         };
-        serde_json::to_writer(out, &update)
+        json::update(&update, out);
+        #[cfg(test)]
+        if let Some(serde) = self.check.as_mut() {
+            serde.clear();
+            serde_json::to_writer(serde, &update)?;
+        }
+        Ok(())
     }
 }

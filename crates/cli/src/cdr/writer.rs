@@ -41,6 +41,20 @@ impl CdrWriter {
         self
     }
 
+    /// Consecutive `float64`s (a fixed array, or several fields in a row): aligned once,
+    /// then written in one copy.
+    pub fn f64s(&mut self, v: &[f64]) -> &mut Self {
+        self.align(8);
+        let start = self.buf.len();
+        self.buf.resize(start + v.len() * 8, 0);
+        if let Some(out) = self.buf.get_mut(start..) {
+            for (b, x) in out.chunks_exact_mut(8).zip(v) {
+                b.copy_from_slice(&x.to_le_bytes());
+            }
+        }
+        self
+    }
+
     /// A `bool`.
     pub fn bool(&mut self, v: bool) -> &mut Self {
         self.buf.push(u8::from(v));

@@ -132,6 +132,10 @@ impl McapOut {
         let writer = mcap::WriteOptions::new()
             .compression(compression)
             .compression_level(level)
+            // Each chunk carries its own CRC (checked by readers); a second pass over the
+            // whole data section for one more CRC costs ~3 % of `poise assess` and guards
+            // nothing a chunk CRC does not.
+            .calculate_data_section_crc(false)
             .profile("")
             .library(concat!("poise-cli ", env!("CARGO_PKG_VERSION")))
             .create(w)

@@ -68,36 +68,59 @@ pub fn encode_cdr(m: &VerdictMsg<'_>, w: &mut CdrWriter) {
         .string(&m.class)
         .string(&m.reason)
         .string(&m.phase);
-    for x in m.com {
-        w.f64(num(x));
-    }
-    for x in m.feet_cop.iter().flatten() {
-        w.f64(num(*x));
-    }
-    let pair = |w: &mut CdrWriter, p: [Option<f64>; 2]| {
-        w.f64(num(p[0])).f64(num(p[1]));
-    };
-    pair(w, m.saddle_point);
-    w.f64(num(m.saddle_heading)).f64(num(m.cop_distance));
-    pair(w, m.com_ss);
-    pair(w, m.xcom);
-    pair(w, m.xcom_ss);
-    w.f64(num(m.omega0))
-        .f64(num(m.potential_energy))
-        .f64(num(m.com_margin))
-        .f64(num(m.xcom_margin));
-    pair(w, m.mos_ml);
-    pair(w, m.zmp);
-    w.f64(num(m.zmp_margin));
-    pair(w, m.cop);
-    w.f64(num(m.cop_margin))
-        .f64(num(m.capture_margin))
-        .f64(num(m.step_length_required));
-    pair(w, m.step_target);
-    pair(w, m.swing_landing);
-    w.f64(num(m.landing_margin))
-        .u32(m.substitutions)
-        .bool(m.swing_clamped);
+    // The 36 float64 fields lie back to back: one aligned block.
+    let p = |x: [Option<f64>; 2]| [num(x[0]), num(x[1])];
+    let [c0, c1, c2] = m.com.map(num);
+    let ([l0, l1], [r0, r1]) = (p(m.feet_cop[0]), p(m.feet_cop[1]));
+    let [s0, s1] = p(m.saddle_point);
+    let [cs0, cs1] = p(m.com_ss);
+    let [x0, x1] = p(m.xcom);
+    let [xs0, xs1] = p(m.xcom_ss);
+    let [mo0, mo1] = p(m.mos_ml);
+    let [z0, z1] = p(m.zmp);
+    let [cp0, cp1] = p(m.cop);
+    let [st0, st1] = p(m.step_target);
+    let [sw0, sw1] = p(m.swing_landing);
+    w.f64s(&[
+        c0,
+        c1,
+        c2,
+        l0,
+        l1,
+        r0,
+        r1,
+        s0,
+        s1,
+        num(m.saddle_heading),
+        num(m.cop_distance),
+        cs0,
+        cs1,
+        x0,
+        x1,
+        xs0,
+        xs1,
+        num(m.omega0),
+        num(m.potential_energy),
+        num(m.com_margin),
+        num(m.xcom_margin),
+        mo0,
+        mo1,
+        z0,
+        z1,
+        num(m.zmp_margin),
+        cp0,
+        cp1,
+        num(m.cop_margin),
+        num(m.capture_margin),
+        num(m.step_length_required),
+        st0,
+        st1,
+        sw0,
+        sw1,
+        num(m.landing_margin),
+    ])
+    .u32(m.substitutions)
+    .bool(m.swing_clamped);
 }
 
 /// Decodes a `poise/msg/Verdict` CDR message (either byte order), borrowing its strings.

@@ -6,10 +6,7 @@ use super::VerdictMsg;
 
 /// Appends `m` as compact JSON to `out` (not cleared: the caller decides).
 pub fn write_json(m: &VerdictMsg<'_>, out: &mut Vec<u8>) {
-    let mut j = Json {
-        out,
-        num: zmij::Buffer::new(),
-    };
+    let mut j = Json::new(out);
     j.raw(b"{\"timestamp\":{\"sec\":");
     j.uint(m.timestamp.sec);
     j.raw(b",\"nsec\":");
@@ -55,17 +52,29 @@ pub fn write_json(m: &VerdictMsg<'_>, out: &mut Vec<u8>) {
     j.raw(b"}");
 }
 
-struct Json<'a> {
-    out: &'a mut Vec<u8>,
+/// A compact JSON writer over a byte buffer (serde_json's formatting of numbers and
+/// strings), for the messages poise writes by hand.
+pub(crate) struct Json<'a> {
+    pub(crate) out: &'a mut Vec<u8>,
     num: zmij::Buffer,
 }
 
+impl<'a> Json<'a> {
+    /// A writer appending to `out`.
+    pub(crate) fn new(out: &'a mut Vec<u8>) -> Self {
+        Self {
+            out,
+            num: zmij::Buffer::new(),
+        }
+    }
+}
+
 impl Json<'_> {
-    fn raw(&mut self, b: &[u8]) {
+    pub(crate) fn raw(&mut self, b: &[u8]) {
         self.out.extend_from_slice(b);
     }
 
-    fn uint(&mut self, mut x: u32) {
+    pub(crate) fn uint(&mut self, mut x: u32) {
         let mut digits = [0u8; 10];
         let mut i = digits.len();
         loop {
@@ -79,7 +88,7 @@ impl Json<'_> {
         self.out.extend_from_slice(&digits[i..]);
     }
 
-    fn num(&mut self, x: Option<f64>) {
+    pub(crate) fn num(&mut self, x: Option<f64>) {
         match x {
             Some(v) if v.is_finite() => {
                 let s = self.num.format_finite(v);
@@ -118,7 +127,7 @@ impl Json<'_> {
 
     /// A string with serde_json's escapes: `\"`, `\\`, `\b \f \n \r \t`, other control
     /// characters as `\u00xx`.
-    fn string(&mut self, s: &str) {
+    pub(crate) fn string(&mut self, s: &str) {
         const HEX: &[u8; 16] = b"0123456789abcdef";
         self.out.push(b'"');
         let bytes = s.as_bytes();
