@@ -21,6 +21,13 @@ pub(crate) fn rows<const K: usize>(what: &str, obj: &Bound<'_, PyAny>) -> Result
     if k != K {
         return Err(shape_error::<K>(what, &shape));
     }
+    // C-contiguous (the usual case): whole rows straight from the buffer.
+    if let Some(flat) = view.as_slice() {
+        return Ok(flat
+            .chunks_exact(K)
+            .map(|c| core::array::from_fn(|j| c[j]))
+            .collect());
+    }
     let mut out = Vec::with_capacity(n);
     for r in view.rows() {
         let mut row = [0.0; K];
@@ -42,7 +49,7 @@ pub(crate) fn vector(what: &str, obj: &Bound<'_, PyAny>) -> Result<Vec<f64>> {
             format!("expected a 1-D array, got shape {}", fmt_shape(&shape)),
         ));
     }
-    Ok(arr.as_array().iter().copied().collect())
+    Ok(flat(&arr))
 }
 
 /// Reads a per-sample column of `n` values: a scalar is repeated, an array must have
@@ -66,7 +73,7 @@ pub(crate) fn matrix(what: &str, obj: &Bound<'_, PyAny>) -> Result<(usize, usize
     let arr = as_f64(what, obj)?;
     let shape = arr.shape().to_vec();
     match shape.as_slice() {
-        [r, c] => Ok((*r, *c, arr.as_array().iter().copied().collect())),
+        [r, c] => Ok((*r, *c, flat(&arr))),
         _ => Err(Error::input(
             what,
             format!("expected a 2-D array, got shape {}", fmt_shape(&shape)),
@@ -83,7 +90,7 @@ pub(crate) fn cube(
     let arr = as_f64(what, obj)?;
     let shape = arr.shape().to_vec();
     match shape.as_slice() {
-        [a, b, kk] if *kk == k => Ok((*a, *b, arr.as_array().iter().copied().collect())),
+        [a, b, kk] if *kk == k => Ok((*a, *b, flat(&arr))),
         _ => Err(Error::input(
             what,
             format!(
@@ -105,6 +112,15 @@ pub(crate) fn same_length(n: usize, others: &[(&str, usize)]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The array's numbers in row-major order (one memcpy when it is C-contiguous).
+fn flat(arr: &PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> Vec<f64> {
+    let view = arr.as_array();
+    match view.as_slice() {
+        Some(s) => s.to_vec(),
+        None => view.iter().copied().collect(),
+    }
 }
 
 fn as_f64<'py>(
@@ -182,7 +198,7 @@ impl Table {
 
     /// Adds an `(N, K)` column from rows.
     pub(crate) fn fk<const K: usize>(&mut self, name: &'static str, v: Vec<[f64; K]>) -> &mut Self {
-        self.put(name, Col::Fk(v.into_iter().flatten().collect(), K))
+        self.put(name, Col::Fk(v.into_flattened(), K)) // same buffer, no copy
     }
 
     /// Adds a bool column.

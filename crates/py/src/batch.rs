@@ -100,3 +100,46 @@ where
         Ok(Batch { items, errors })
     })
 }
+
+/// Like [`run`], but hands each result to `push` as it comes (`None` where refused)
+/// instead of holding every result: for results much larger than their columns.
+/// Returns the sink, whether each sample was evaluated, and the core's messages.
+///
+/// # Errors
+/// With [`OnError::Raise`], the first refused sample as `InputError("sample i: ...")`.
+pub(crate) fn run_into<T, E, F, S>(
+    py: Python<'_>,
+    n: usize,
+    on_error: OnError,
+    f: F,
+    mut sink: S,
+    push: impl Fn(&mut S, Option<&T>) + Send + Sync,
+) -> Result<(S, Vec<bool>, Vec<String>)>
+where
+    E: Display,
+    F: Fn(usize) -> std::result::Result<T, E> + Send + Sync,
+    S: Send,
+{
+    py.detach(move || {
+        let mut valid = Vec::with_capacity(n);
+        let mut errors = Vec::with_capacity(n);
+        for i in 0..n {
+            match f(i) {
+                Ok(x) => {
+                    push(&mut sink, Some(&x));
+                    valid.push(true);
+                    errors.push(String::new());
+                }
+                Err(e) => match on_error {
+                    OnError::Raise => return Err(Error::at(i, e)),
+                    OnError::Nan => {
+                        push(&mut sink, None);
+                        valid.push(false);
+                        errors.push(e.to_string());
+                    }
+                },
+            }
+        }
+        Ok((sink, valid, errors))
+    })
+}

@@ -497,6 +497,7 @@ pub(crate) fn assess_mcap<'py>(
         subject: crate::assess::subject(subject)?,
         frontend: merged("front_end", front_end)?,
         assessor: merged("settings", settings)?,
+        joints: poise_cli::joints::JointSettings::default(),
     };
     let engine = Engine::new(es).map_err(err(&p))?;
     let input = open(&path, &p)?;

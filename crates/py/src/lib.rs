@@ -18,6 +18,7 @@ mod fpe;
 mod ik;
 mod io;
 mod saddle;
+mod saddle_columns;
 mod settings;
 mod verdicts;
 mod zmp;

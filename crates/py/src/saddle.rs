@@ -2,15 +2,16 @@
 
 use nalgebra::{Vector2, Vector3};
 use poise_saddle::{
-    BaseOfSupport, GaitSettings, LegHeight, PotentialStatus, SaddleInput, SaddleSettings,
-    SaddleSpace, Side, leg_height, natural_frequency, xcom,
+    BaseOfSupport, GaitSettings, LegHeight, SaddleInput, SaddleSettings, SaddleSpace, Side,
+    leg_height, natural_frequency, xcom,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{Col, Table, column, rows, same_length, vector};
-use crate::batch::{OnError, run};
+use crate::batch::{OnError, run, run_into};
 use crate::error::Result;
+use crate::saddle_columns::SaddleColumns;
 use crate::settings::{merged, to_dict};
 
 fn v2(a: [f64; 2]) -> Vector2<f64> {
@@ -21,7 +22,7 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-fn side_code(s: Side) -> i8 {
+pub(crate) fn side_code(s: Side) -> i8 {
     match s {
         Side::Left => 0,
         Side::Right => 1,
@@ -104,77 +105,25 @@ pub(crate) fn saddle_evaluate<'py>(
     let hl = column("h_left", h_left, n)?;
     let hr = column("h_right", h_right, n)?;
     let m = column("mass", mass, n)?;
-    let b = run(py, n, on_error, |i| {
-        sp.evaluate(&SaddleInput {
-            left: v2(l[i]),
-            right: v2(r[i]),
-            h_left: hl[i],
-            h_right: hr[i],
-            com: v3(c[i]),
-            com_velocity: v3(v[i]),
-            mass: m[i],
-        })
-    })?;
-    let pot = |s: &poise_saddle::SaddleState| s.potential.supported().copied();
-    let mut t = Table::default();
-    t.fk(
-        "saddle_point",
-        b.rows(|s| [s.frame.origin.x, s.frame.origin.y]),
-    )
-    .f("heading", b.col(|s| s.frame.lambda))
-    .f("cop_distance", b.col(|s| s.frame.cop_distance))
-    .fk("com_ss", b.rows(|s| [s.com_ss.x, s.com_ss.y, s.com_ss.z]))
-    .fk(
-        "com_velocity_ss",
-        b.rows(|s| {
-            [
-                s.com_velocity_ss.x,
-                s.com_velocity_ss.y,
-                s.com_velocity_ss.z,
-            ]
-        }),
-    )
-    .put(
-        "side",
-        Col::Code(
-            b.items
-                .iter()
-                .map(|s| s.as_ref().map_or(-1, |s| side_code(s.side)))
-                .collect(),
-        ),
-    )
-    .b(
-        "out_of_reach",
-        b.flag(|s| matches!(s.potential, PotentialStatus::OutOfReach { .. })),
-    )
-    .f("h_com", b.col(|s| pot(s).map_or(f64::NAN, |p| p.h_com)))
-    .f(
-        "potential_energy",
-        b.col(|s| pot(s).map_or(f64::NAN, |p| p.energy)),
-    )
-    .fk(
-        "force",
-        b.rows(|s| pot(s).map_or([f64::NAN; 2], |p| [p.force.x, p.force.y])),
-    )
-    .f("omega0", b.col(|s| s.omega0))
-    .fk("xcom", b.rows(|s| [s.xcom.x, s.xcom.y]))
-    .fk("xcom_ss", b.rows(|s| [s.xcom_ss.x, s.xcom_ss.y]))
-    .b("com_inside", b.flag(|s| s.com_margin.inside))
-    .f("com_margin", b.col(|s| s.com_margin.distance))
-    .fk(
-        "com_nearest",
-        b.rows(|s| [s.com_margin.nearest_ts.x, s.com_margin.nearest_ts.y]),
-    )
-    .b("xcom_inside", b.flag(|s| s.xcom_margin.inside))
-    .f("xcom_margin", b.col(|s| s.xcom_margin.distance))
-    .fk(
-        "xcom_nearest",
-        b.rows(|s| [s.xcom_margin.nearest_ts.x, s.xcom_margin.nearest_ts.y]),
-    )
-    .f("bos_r_left", b.col(|s| s.bos.r_left))
-    .f("bos_r_right", b.col(|s| s.bos.r_right))
-    .b("valid", b.valid())
-    .put("error", Col::S(b.errors));
+    let (cols, valid, errors) = run_into(
+        py,
+        n,
+        on_error,
+        |i| {
+            sp.evaluate(&SaddleInput {
+                left: v2(l[i]),
+                right: v2(r[i]),
+                h_left: hl[i],
+                h_right: hr[i],
+                com: v3(c[i]),
+                com_velocity: v3(v[i]),
+                mass: m[i],
+            })
+        },
+        SaddleColumns::with_capacity(n),
+        |cols, s| cols.push(s),
+    )?;
+    let t = cols.into_table(valid, errors);
     t.into_dict(py)
 }
 

@@ -37,6 +37,8 @@ pub(crate) struct VerdictColumns {
     class: Vec<i8>,
     reason: Vec<i8>,
     reasons: Vec<String>,
+    /// Reasons already coded (by value, so a verdict's text is built once per reason).
+    seen: Vec<(poise::Reason, i8)>,
     phase: Vec<i8>,
     f1: Vec<Vec<f64>>,
     f2: Vec<Vec<[f64; 2]>>,
@@ -115,6 +117,7 @@ impl VerdictColumns {
             class: Vec::with_capacity(n),
             reason: Vec::with_capacity(n),
             reasons: Vec::new(),
+            seen: Vec::new(),
             phase: Vec::with_capacity(n),
             f1: (0..12).map(|_| Vec::with_capacity(n)).collect(),
             f2: (0..10).map(|_| Vec::with_capacity(n)).collect(),
@@ -134,15 +137,26 @@ impl VerdictColumns {
     pub(crate) fn push_noted(&mut self, v: &Verdict, note: Option<&str>) {
         self.t.push(v.t);
         self.class.push(class_code(v.class));
-        let text = note.map_or_else(|| poise_cli::verdict::reason_text(v.reason), Into::into);
-        let code = match self.reasons.iter().position(|r| *r == text) {
-            Some(i) => i,
-            None => {
-                self.reasons.push(text.into_owned());
-                self.reasons.len() - 1
-            }
+        let known = match note {
+            None => self.seen.iter().find(|(r, _)| *r == v.reason).map(|x| x.1),
+            Some(_) => None,
         };
-        self.reason.push(i8::try_from(code).unwrap_or(i8::MAX));
+        let code = known.unwrap_or_else(|| {
+            let text = note.map_or_else(|| poise_cli::verdict::reason_text(v.reason), Into::into);
+            let i = match self.reasons.iter().position(|r| *r == text) {
+                Some(i) => i,
+                None => {
+                    self.reasons.push(text.into_owned());
+                    self.reasons.len() - 1
+                }
+            };
+            let c = i8::try_from(i).unwrap_or(i8::MAX);
+            if note.is_none() {
+                self.seen.push((v.reason, c));
+            }
+            c
+        });
+        self.reason.push(code);
         self.phase.push(phase_code(v.phase));
         for (col, x) in self.f1.iter_mut().zip(f1(v)) {
             col.push(x);
