@@ -1,14 +1,26 @@
-//! `poise generate PLAN.toml -o walk.mcap [--csv walk.csv]`: footstep plan → ZMP
-//! reference → CoM by Kajita's preview controller (poise-zmp, through the facade), written as
-//! `poise.BodyState` on `/body` (so `poise assess walk.mcap` judges the generated walk)
-//! and the full preview output on `/walk`.
-//!
-//! Joint trajectories (poise-ik) are not generated yet; see the report.
+//! `poise generate PLAN.toml -o walk.mcap [--csv walk.csv] [--primary body|joints]`:
+//! footstep plan → ZMP reference → CoM by Kajita's preview controller (poise-zmp, through
+//! the facade), written as `poise.BodyState` on `/body` (so `poise assess walk.mcap`
+//! judges the generated walk) and the full preview output on `/walk`; then the feet the
+//! plan implies (cycloid swings) and poise-ik's weighted IK per sample, warm-started from
+//! the previous one, for the whole-body CoM and both feet within the joint limits:
+//! `sensor_msgs/msg/JointState` on `/joint_states` (the URDF joint names of poise-ik's
+//! export) and the IK status and residual on `/ik` ([`joints_out`]). `/subject` carries
+//! the body height and mass, so `poise assess` rebuilds the same biped.
 //!
 //! A plan is either a straight walk (`steps`, `step_length`, `step_width`, `first`) or
 //! explicit `[[footstep]]` tables (`x`, `y`, `yaw`, `side`), with optional `[timing]`
 //! (poise-zmp `GaitTiming`: single_support, double_support, initial_stand, final_stand),
-//! `dt` (s) and `com_height` (m).
+//! `dt` (s), `com_height` (m), `height` (m, body height of the biped, default 1.70),
+//! `mass` (kg, default 70), `swing_height` (m, swing-foot clearance, default 0.05),
+//! `dorsiflexion` (deg, the ankle's dorsiflexion limit, default poise-ik's human 20°) and
+//! `joints` (default true: solve the IK). A constant-height (LIPM) walk keeps both feet
+//! flat and the knees bent, so the ankle's dorsiflexion limit bounds how low the CoM can
+//! go: with the human 20°, a 1.70 m biped's whole-body CoM stays above ≈ 0.96 m, and lower
+//! plans (like the 0.8 m of `examples/walk_plan.toml`) report `limits_active` samples
+//! with their residual — raise `dorsiflexion` (robot ankles) or `height`.
+
+mod joints_out;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -35,6 +47,20 @@ pub struct GenerateArgs {
     /// Also write the trajectories as CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// The sample topic written first at each instant: `poise assess` judges the first
+    /// sample topic of a log (the plan's `/body`, or the IK's `/joint_states` through
+    /// forward kinematics) and counts the other as skipped.
+    #[arg(long, value_enum, default_value_t = Primary::Body)]
+    pub primary: Primary,
+}
+
+/// Which sample topic `poise assess` will judge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Primary {
+    /// `/body` (poise.BodyState, the plan).
+    Body,
+    /// `/joint_states` (sensor_msgs/msg/JointState, the IK's joints).
+    Joints,
 }
 
 #[derive(Deserialize, Debug)]
@@ -59,6 +85,11 @@ struct Plan {
     timing: Option<GaitTiming>,
     dt: Option<f64>,
     com_height: Option<f64>,
+    height: Option<f64>,
+    mass: Option<f64>,
+    swing_height: Option<f64>,
+    joints: Option<bool>,
+    dorsiflexion: Option<f64>,
 }
 
 fn side(s: &str) -> anyhow::Result<Side> {
@@ -127,15 +158,60 @@ pub fn generate(args: &GenerateArgs) -> anyhow::Result<u8> {
     );
     let mut refs = (0..).map(|k| fp.zmp_at(f64::from(k) * dt));
     ctl.prime(&mut refs);
+    let record = poise::SubjectRecord {
+        mass: plan.mass,
+        height: plan.height,
+        ..poise::SubjectRecord::default()
+    };
+    let (subject, _) = poise::Subject::from_record(&record);
+    subject
+        .validate()
+        .map_err(|e| anyhow::anyhow!("plan: {e}"))?;
     let mut out = McapOut::create(&args.output, Compression::Zstd)?;
+    let info = crate::import::SubjectInfo {
+        name: "poise generate".into(),
+        mass: Some(subject.mass),
+        height: Some(subject.height),
+        source: args.plan.display().to_string(),
+        ..Default::default()
+    };
+    let sub = out.json_channel("/subject", schema::SUBJECT, schema::SUBJECT_SCHEMA)?;
+    out.write(sub, 0, &serde_json::to_vec(&info)?)?;
     let walk = out.json_channel("/walk", "poise.WalkSample", WALK_SCHEMA)?;
     let body = out.json_channel("/body", schema::BODY_STATE, schema::BODY_STATE_SCHEMA)?;
+    let mut joints = if plan.joints.unwrap_or(true) {
+        let mut model =
+            crate::joints::BodyModel::new(&crate::joints::JointSettings::default(), &subject)
+                .map_err(|e| anyhow::anyhow!("plan: {e}"))?;
+        if let Some(d) = plan.dorsiflexion {
+            if !(d.is_finite() && (0.0..90.0).contains(&d)) {
+                bail!("plan: dorsiflexion must be in [0, 90) degrees");
+            }
+            for leg in [&mut model.biped.limits.left, &mut model.biped.limits.right] {
+                leg.ankle_pitch.lower = -d.to_radians();
+            }
+        }
+        let clearance = plan.swing_height.unwrap_or(0.05);
+        if !(clearance.is_finite() && clearance >= 0.0) {
+            bail!("plan: swing_height must be finite and ≥ 0");
+        }
+        Some(joints_out::JointsOut::new(
+            &mut out, model, &fp, dt, clearance,
+        )?)
+    } else {
+        None
+    };
     let mut csv = match &args.csv {
         Some(p) => {
             let (g, mut w) = AtomicFile::create(p)?;
+            let extra = if joints.is_some() {
+                joints_out::csv_header()
+            } else {
+                String::new()
+            };
             writeln!(
                 w,
-                "t,com_x,com_y,com_vx,com_vy,zmp_x,zmp_y,zmp_ref_x,zmp_ref_y,left_contact,right_contact"
+                "t,com_x,com_y,com_vx,com_vy,zmp_x,zmp_y,zmp_ref_x,zmp_ref_y,left_contact,right_contact{extra}"
             )?;
             Some((g, w))
         }
@@ -161,6 +237,13 @@ pub fn generate(args: &GenerateArgs) -> anyhow::Result<u8> {
             zmp: [o.zmp.x, o.zmp.y],
             zmp_ref: [o.zmp_ref.x, o.zmp_ref.y],
         };
+        let com = nalgebra::Vector3::new(o.com.x, o.com.y, settings.z_c);
+        let com_v = nalgebra::Vector3::new(o.com_velocity.x, o.com_velocity.y, 0.0);
+        if args.primary == Primary::Joints
+            && let Some(j) = joints.as_mut()
+        {
+            j.sample(&mut out, &fp, t, com, com_v)?;
+        }
         out.write(walk, ts.to_nanos(), &serde_json::to_vec(&sample)?)?;
         let (feet, count) = fp.contacts_at(t);
         let mut foot = |s: Side| {
@@ -184,10 +267,16 @@ pub fn generate(args: &GenerateArgs) -> anyhow::Result<u8> {
             right: r,
         };
         out.write(body, ts.to_nanos(), &serde_json::to_vec(&state)?)?;
+        if args.primary == Primary::Body
+            && let Some(j) = joints.as_mut()
+        {
+            j.sample(&mut out, &fp, t, com, com_v)?;
+        }
         if let Some((_, w)) = csv.as_mut() {
+            let extra = joints.as_ref().map_or("", |j| j.csv.as_str());
             writeln!(
                 w,
-                "{t},{},{},{},{},{},{},{},{},{},{}",
+                "{t},{},{},{},{},{},{},{},{},{},{}{extra}",
                 o.com.x,
                 o.com.y,
                 o.com_velocity.x,
@@ -212,6 +301,9 @@ pub fn generate(args: &GenerateArgs) -> anyhow::Result<u8> {
         1.0 / dt,
         steps.len()
     );
+    if let Some(j) = &joints {
+        eprintln!("poise: {}", j.summary());
+    }
     Ok(super::EXIT_OK)
 }
 

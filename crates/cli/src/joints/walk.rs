@@ -192,20 +192,28 @@ impl WalkIk {
             side: feet.support,
             point: SupportPoint::Heel,
         };
-        let mut state = FloatingState::standing(&model.biped, support, 0.3);
-        let target = feet.targets[usize::from(feet.support == Side::Right)];
-        let (meta, _) = target.meta(model.sole_centre());
-        let (s, c) = target.yaw.sin_cos();
-        state.anchor = meta - Vector3::new(c, s, 0.0) * model.biped.segments.heel;
-        state.theta[poise_ik::joint::SUPPORT_YAW] = target.yaw;
-        Ok(Self {
+        let state = FloatingState::standing(&model.biped, support, 0.3);
+        let mut walker = Self {
             model,
             ik,
             rates,
             state,
             dt,
             first: true,
-        })
+        };
+        walker.place_base(&feet.targets[usize::from(feet.support == Side::Right)]);
+        Ok(walker)
+    }
+
+    /// Puts the support foot flat on its target: the heel support point at the target's
+    /// heel, support rotations (yaw, 0, 0).
+    fn place_base(&mut self, target: &FootTarget) {
+        let (meta, _) = target.meta(self.model.sole_centre());
+        let (s, c) = target.yaw.sin_cos();
+        self.state.anchor = meta - Vector3::new(c, s, 0.0) * self.model.biped.segments.heel;
+        self.state.theta[poise_ik::joint::SUPPORT_YAW] = target.yaw;
+        self.state.theta[poise_ik::joint::SUPPORT_PITCH] = 0.0;
+        self.state.theta[poise_ik::joint::SUPPORT_ROLL] = 0.0;
     }
 
     /// The reference x of the tasks: pelvis upright at `cog`, yawed half-way between the
@@ -248,13 +256,18 @@ impl WalkIk {
                 point: SupportPoint::Heel,
             };
             self.state = self.state.rebase(&self.model.biped, new);
+            // The plan says where the new support foot stands: put the base there (a
+            // landing that missed by the previous samples' residual must not carry that
+            // error through the whole next step).
+            let target = feet.targets[usize::from(feet.support == Side::Right)];
+            self.place_base(&target);
             self.ik.on_support_change(old, new);
             self.rates.on_support_change(old, new);
         }
         let b = self.model.biped;
         let start = self.model.evaluate(&self.state, None);
         let mut cog = com + (start.kinematics.cog.translation - start.com);
-        let max_it = if self.first { 400 } else { 40 };
+        let max_it = if self.first { 400 } else { 10 };
         self.first = false;
         let mut iterations = 0;
         let mut status = StepStatus::Tracking;
@@ -268,7 +281,10 @@ impl WalkIk {
             status = report.status;
             fk = self.model.evaluate(&self.state, None);
             let err = com - fk.com;
-            let tracked = task_error(&x, &forward(&b, &self.state)).amax();
+            // The knee rows are not tracked (weight 0 in the Newton settings).
+            let tracked = task_error(&x, &forward(&b, &self.state))
+                .rows(0, task::KNEE1)
+                .amax();
             if err.amax() <= 1e-12 || tracked > CONVERGED {
                 break;
             }
