@@ -182,8 +182,9 @@ pub(crate) fn columns(k: &Kinematics) -> Columns {
     c
 }
 
-/// The analytic Jacobian J_A = ∂K/∂θ (eq. 8.32), 17 × 15, written into `jac` (the blocks
-/// of [`columns`] at their rows, zeros elsewhere, and the knee rows' unit entries).
+/// The analytic Jacobian J_A = ∂K/∂θ (eq. 8.32), 17 × 15, written into `jac`: its
+/// non-zero blocks (see [`row_support`]) at their rows, zeros elsewhere, and the knee
+/// rows' unit entries.
 pub fn jacobian_into(k: &Kinematics, jac: &mut Jacobian) {
     let c = columns(k);
     *jac = Jacobian::zeros();

@@ -3,14 +3,17 @@
 //! of θ̇.
 //!
 //! Per call, in this order:
-//! 1. x = K(θ) and J_A(θ) ([`crate::forward`], [`crate::jacobian_into`]);
+//! 1. x = K(θ) and J_A(θ) ([`crate::forward`], [`crate::jacobian_into`]; the step does
+//!    not form the dense J but assembles H = JᵀWJ + λ²I and g = JᵀWv from its blocks,
+//!    see the private `normal` module, tested against the dense products);
 //! 2. e = x_ref − x, ∫e += e·dt (clamped), v = ẋ_ref + G e + G_i ∫e (eq. 8.40; ruling:
 //!    the correction is added to the sample's feed-forward ẋ_ref, not accumulated into
 //!    ẋ_ref(s+1) recursively as the printed form reads, which would turn the P term into
 //!    an integral and the I term into a double integral);
 //! 3. θ̇ = argmin ‖W^½(J θ̇ − v)‖² + λ²‖θ̇‖² subject to the velocity box that keeps θ + θ̇ dt
 //!    inside the position limits and |θ̇| ≤ v_max (eq. 8.39 when no bound is active and
-//!    λ² → 0), solved by [`crate::solve_box_qp`];
+//!    λ² → 0), solved by [`crate::solve_box_qp`] (LDLᵀ: a generated straight-line kernel
+//!    for the 15 × 15 case, `scripts/gen_ldl15.py`);
 //! 4. θ ← θ + θ̇ dt.
 
 use nalgebra::{SMatrix, SVector};
