@@ -12,6 +12,24 @@ pub fn cdr(data: &[u8]) {
     let _ = crate::cdr::decode_body_state(data);
 }
 
+/// The JointState path: CDR decoding, name mapping and poise-ik forward kinematics with
+/// the floating-support state carried between messages; the bytes are also read as twelve
+/// angles (any NaN, ∞ or huge value) for the FK.
+pub fn joint_state(data: &[u8]) {
+    let settings = crate::joints::JointSettings::default();
+    let mut input = crate::joints::JointInput::new(&settings, &poise::Subject::default());
+    let _ = input.sample(data, 0);
+    let _ = input.sample(data, 1);
+    let mut q = [0.0; 12];
+    for (v, b) in q.iter_mut().zip(data.chunks_exact(8)) {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        *v = f64::from_le_bytes(a);
+    }
+    let _ = input.from_angles(0.0, &q, Some(&q));
+    let _ = input.from_angles(0.01, &q, None);
+}
+
 /// JSON decoders of the input messages.
 pub fn json(data: &[u8]) {
     let _ = crate::assess::decode::marker_frame(data);
