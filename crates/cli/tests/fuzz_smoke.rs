@@ -93,7 +93,9 @@ fn cdr_decoders_survive_random_input() {
 #[test]
 fn joint_state_path_survives_random_input() {
     let mut w = CdrWriter::default();
-    let q = [0.1, 0.0, -0.2, 0.4, -0.2, 0.0, 0.0, 0.0, -0.6, 1.0, -0.3, 0.0];
+    let q = [
+        0.1, 0.0, -0.2, 0.4, -0.2, 0.0, 0.0, 0.0, -0.6, 1.0, -0.3, 0.0,
+    ];
     poise_cli::cdr::encode_joint_state(&mut w, 5, "", &poise_cli::joints::JOINT_NAMES, &q, &q, &[]);
     let seed = w.bytes().to_vec();
     run_target("joint_state", poise_cli::fuzz::joint_state, &[seed], 3_000);
