@@ -198,43 +198,52 @@ impl MarkerFrontEnd {
                 }
             }
         }
-        out.sample = self.enqueue(sample);
+        self.enqueue(sample, &mut out.sample);
         out
     }
 
     /// Drains the delay line at the end of a recording: one sample per call, `None` when
     /// empty.
     pub fn finish(&mut self) -> Option<Sample> {
+        let mut out = None;
+        self.pop_into(&mut out);
+        out
+    }
+
+    /// Moves the oldest sample of the delay line, with its derivatives, into `out`
+    /// (`None` when the line is empty). In place: a sample is ~700 bytes.
+    fn pop_into(&mut self, out: &mut Option<Sample>) {
         if self.line_len == 0 {
-            return None;
+            *out = None;
+            return;
         }
         let i = (self.line_head + DELAY_CAPACITY + 1 - self.line_len) % DELAY_CAPACITY;
         self.line_len -= 1;
-        let s = self.line.get_mut(i)?.take()?;
-        Some(self.with_derivatives(s))
+        let Some(slot) = self.line.get_mut(i) else {
+            *out = None;
+            return;
+        };
+        if let Some(s) = slot.as_mut()
+            && s.missing.is_empty()
+            && let Some(d) = self.fit.estimate(s.t)
+        {
+            s.com_velocity = Some(d.velocity);
+            s.com_acceleration = d.acceleration;
+        }
+        *out = slot.take();
     }
 
-    fn enqueue(&mut self, s: Sample) -> Option<Sample> {
+    /// Appends `s` to the delay line and, once `lag` samples are held, moves the oldest
+    /// into `out`.
+    fn enqueue(&mut self, s: Sample, out: &mut Option<Sample>) {
         self.line_head = (self.line_head + 1) % DELAY_CAPACITY;
         if let Some(slot) = self.line.get_mut(self.line_head) {
             *slot = Some(s);
         }
         self.line_len += 1;
         if self.line_len > self.lag {
-            self.finish()
-        } else {
-            None
+            self.pop_into(out);
         }
-    }
-
-    fn with_derivatives(&self, mut s: Sample) -> Sample {
-        if s.missing.is_empty()
-            && let Some(d) = self.fit.estimate(s.t)
-        {
-            s.com_velocity = Some(d.velocity);
-            s.com_acceleration = d.acceleration;
-        }
-        s
     }
 
     fn contact(&self, i: usize) -> Contact {
