@@ -21,7 +21,7 @@ if [[ ! -x "$venv/bin/python" ]]; then
 fi
 py="$venv/bin/python"
 "$py" -m pip install --quiet --upgrade pip
-"$py" -m pip install --quiet "maturin>=1.16,<2" pytest numpy pandas "dask[distributed]" matplotlib mcap
+"$py" -m pip install --quiet "maturin>=1.16,<2" pytest numpy pandas "dask[distributed]" matplotlib mcap mcap-ros2-support
 if [[ "${1:-}" == "--deps-only" ]]; then
     echo "run-tests: venv $venv ready (test dependencies only, no wheel)"
     exit 0

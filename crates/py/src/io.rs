@@ -146,6 +146,19 @@ impl Visitor for Collect {
         let Some((topic, schema_name, enc)) = self.channels.get(&h.channel_id).cloned() else {
             return Ok(());
         };
+        // Verdicts are CDR by default (`poise assess`), JSON on request: both arrive as the
+        // same JSON value, so the columns do not depend on the encoding.
+        if poise_cli::verdict::is_verdict_schema(&schema_name) {
+            let v = poise_cli::verdict::decode(&enc, data)
+                .map_err(|e| anyhow::anyhow!("{topic} at {} ns: {e}", h.log_time))?;
+            let value = serde_json::to_value(&v)
+                .map_err(|e| anyhow::anyhow!("{topic} at {} ns: {e}", h.log_time))?;
+            self.other
+                .entry(topic.clone())
+                .or_default()
+                .push((h.log_time, value));
+            return Ok(());
+        }
         if enc != "json" {
             if !self.skipped.iter().any(|s| s.starts_with(&topic)) {
                 self.skipped

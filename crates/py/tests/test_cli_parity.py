@@ -71,3 +71,34 @@ def test_wheel_verdicts_equal_the_cli(mcap, tmp_path):
             worst = max(worst, d)
             assert d <= 1e-12, f"{col}: max difference {d:e}"
     print(f"{mcap.name}: {len(rows)} verdicts, worst field difference {worst:e}")
+
+
+def cli_run(args):
+    exe = os.environ.get("POISE_CLI")
+    if exe:
+        cmd = [exe]
+    elif shutil.which("cargo"):
+        cmd = ["cargo", "run", "--quiet", "--release", "-p", "poise-cli", "--"]
+    else:
+        pytest.skip("SKIPPED: neither $POISE_CLI nor cargo is available to run the CLI")
+    r = subprocess.run(cmd + args, cwd=ROOT, capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-400:]
+
+
+@pytest.mark.skipif(not EXAMPLES, reason="SKIPPED: no examples/*.mcap in the repository")
+@pytest.mark.parametrize("encoding", ["cdr", "json"])
+def test_read_mcap_decodes_the_cli_verdicts_in_either_encoding(encoding, tmp_path):
+    mcap = EXAMPLES[0]
+    out = tmp_path / f"verdicts-{encoding}.mcap"
+    cli_run(["assess", str(mcap), "-o", str(out), "--verdict-encoding", encoding, "--quiet"])
+    topics = poise.read_mcap(out)["topics"]
+    assert "/poise/verdict" in topics, sorted(topics)
+    got = topics["/poise/verdict"]
+    want = poise.assess_mcap(mcap)["verdicts"]
+    for key in ("xcom_margin", "com_margin", "potential_energy"):
+        a = np.array([math.nan if x is None else x for x in got[key]], dtype=float)
+        b = np.asarray(want[key], dtype=float)
+        assert a.shape == b.shape, key
+        assert (np.isnan(a) == np.isnan(b)).all(), key
+        ok = ~np.isnan(b)
+        assert np.max(np.abs(a[ok] - b[ok])) <= 1e-12, key
