@@ -139,7 +139,10 @@ struct SpherePrim {
 #[cfg_attr(test, derive(Serialize))]
 #[cfg_attr(
     not(test),
-    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+    expect(
+        dead_code,
+        reason = "the empty arrays are written as literals; the tests' serde form reads them"
+    )
 )]
 struct LinePrim<'a> {
     #[cfg_attr(test, serde(rename = "type"))]
@@ -162,7 +165,10 @@ struct KeyValue {
 #[cfg_attr(test, derive(Serialize))]
 #[cfg_attr(
     not(test),
-    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+    expect(
+        dead_code,
+        reason = "the empty arrays are written as literals; the tests' serde form reads them"
+    )
 )]
 struct Entity<'a> {
     timestamp: Time,
@@ -184,7 +190,10 @@ struct Entity<'a> {
 #[cfg_attr(test, derive(Serialize))]
 #[cfg_attr(
     not(test),
-    expect(dead_code, reason = "the empty arrays are written as literals; the tests' serde form reads them")
+    expect(
+        dead_code,
+        reason = "the empty arrays are written as literals; the tests' serde form reads them"
+    )
 )]
 struct SceneUpdate<'a> {
     deletions: [u8; 0],
