@@ -22,12 +22,22 @@ pub const EXIT_NOTHING_ASSESSABLE: u8 = 3;
 /// assessed and written.
 pub const EXIT_DAMAGED: u8 = 4;
 
-/// `poise schema [NAME]`.
+/// `poise schema [NAME]`: the JSON Schemas of the JSON messages and the `ros2msg` texts of
+/// the CDR ones (the default verdict encoding and the ROS 2 inputs).
 ///
 /// # Errors
 /// When `name` is not a schema poise defines.
 pub fn schema(name: Option<&str>) -> anyhow::Result<u8> {
-    let all = crate::schema::all_schemas();
+    use crate::schema as sc;
+    // The JSON Schemas of poise's JSON messages, then the ros2msg texts of the CDR ones
+    // (the default verdict encoding and the ROS 2 inputs).
+    let mut all: Vec<(&str, &str)> = sc::all_schemas().to_vec();
+    all.extend([
+        (crate::verdict::VERDICT_CDR, crate::verdict::VERDICT_ROS2MSG),
+        (sc::ROS_BODY_STATE, sc::ROS_BODY_STATE_MSG),
+        (sc::ROS_JOINT_STATE, sc::ROS_JOINT_STATE_MSG),
+        (sc::ROS_POINT_STAMPED, sc::ROS_POINT_STAMPED_MSG),
+    ]);
     match name {
         None => {
             for (n, s) in all {
