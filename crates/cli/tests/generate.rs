@@ -20,6 +20,16 @@ fn generated_walk_tracks_its_zmp_reference_and_assesses() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&csv).expect("csv");
+    // The shipped plan's biped (1.50 m, 50° ankles) reaches the 0.8 m CoM: the IK tracks
+    // every sample, never stopped by a joint limit.
+    let header = text.lines().next().expect("header");
+    let status = col(header, "ik_status");
+    let untracked = text
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(status) != Some("tracking"))
+        .count();
+    assert_eq!(untracked, 0, "samples whose IK does not track the plan");
     let rows: Vec<Vec<f64>> = text
         .lines()
         .skip(1)
