@@ -25,7 +25,7 @@ pub(super) fn finish(
     s: &Sample,
     st: &SaddleState,
     vel: Vector3<f64>,
-    poly: &super::polygon::Support,
+    poly: &super::SupportPolygon,
     v: &mut Verdict,
 ) {
     let g = a.settings.saddle.gravity;

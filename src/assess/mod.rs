@@ -7,6 +7,7 @@ mod settings;
 mod step;
 mod validate;
 
+pub use polygon::{SupportPolygon, support_polygon};
 pub use settings::AssessorSettings;
 
 use nalgebra::{Vector2, Vector3};
@@ -149,8 +150,8 @@ impl Assessor {
                 *m = sign * (f.cop.y - state.xcom.y);
             }
         }
-        let mut support = polygon::Support::default();
-        polygon::update(&mut support, s, &self.subject);
+        let mut support = SupportPolygon::default();
+        polygon::support_polygon(&mut support, s, &self.subject);
         classify::finish(self, s, &state, velocity, &support, v);
         Ok(())
     }

@@ -19,12 +19,14 @@ use crate::subject::Subject;
 /// Most hull vertices (two feet × five points, plus slack).
 const MAX_VERTICES: usize = 12;
 
-/// A support polygon; no vertices when it spans no area (its signed distances are NaN
-/// then).
-pub(super) type Support = ConvexPolygon<MAX_VERTICES>;
+/// A support polygon (vertices in m, TS ground plane); no vertices when it spans no area
+/// (its signed distances are NaN then).
+pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 
-/// Makes `support` the polygon of the loaded feet of `s`.
-pub(super) fn update(support: &mut Support, s: &Sample, subject: &Subject) {
+/// Makes `support` the support polygon of the loaded feet of `s` (the rule in this
+/// module's docs), the polygon [`crate::Assessor`] measures `zmp_margin`, `cop_margin` and
+/// `capture_margin` to. Allocation-free; leaves no vertices when the points span no area.
+pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
     let mut pts = [Vector2::zeros(); 10];
     let mut n = 0;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());

@@ -1,19 +1,15 @@
 //! Ground-plane geometry of one verdict for drawing: the BoS outline (Tiseo 2018 eq. 9,
-//! DESIGN §3) and the support polygon, built from the core's public types
-//! (`poise::saddle::{SaddleFrame, BaseOfSupport}`, `poise::zmp::ConvexPolygon`). Nothing
-//! here is judged: the verdict's margins are the core's; this only traces the borders
-//! they are measured to, so a viewer can see them.
+//! DESIGN §3), built from the core's public `poise::saddle::{SaddleFrame, BaseOfSupport}`,
+//! and the support polygon, the facade's own (`poise::support_polygon`). Nothing here is
+//! judged: the verdict's margins are the core's; this only traces the borders they are
+//! measured to, so a viewer can see them.
 
 use nalgebra::Vector2;
 use poise::saddle::{BaseOfSupport, SaddleFrame};
-use poise::zmp::ConvexPolygon;
-use poise::{FootSample, Sample, Subject, Verdict};
+use poise::{Sample, Subject, SupportPolygon, Verdict};
 
 /// Points on each circular arc of the BoS outline (per half).
 pub const ARC_POINTS: usize = 12;
-
-/// Most vertices of a support polygon (two feet × five points, plus slack).
-pub const POLYGON_VERTICES: usize = 12;
 
 /// The saddle frame the core used for `v`, rebuilt from the verdict (s0, λ, D) and the
 /// sample's right extrapolated CoP p_R: t = (s0 − p_R)·u / D (eq. A.2–A.5). `None` when
@@ -72,57 +68,14 @@ pub fn bos_outline(frame: &SaddleFrame, bos: &BaseOfSupport, out: &mut Vec<Vecto
     }
 }
 
-/// The support polygon of a sample: the convex hull of the loaded feet's ground points,
-/// by the facade's rule (`poise::Assessor` measures `zmp_margin`, `cop_margin` and
-/// `capture_margin` to it): a foot with heel, MT1, MT5 and toe markers gives its heel
-/// widened to ± 0.3·foot width, MT1, MT5 and toe; otherwise the rectangle of the
-/// subject's foot (d_h behind the extrapolated CoP, `cop_to_toe` ahead, ± half the foot
-/// width). Loaded feet only; both when no contact is known. `None` without area.
+/// The support polygon of a sample, by the facade's own rule
+/// ([`poise::support_polygon`]: the polygon `poise::Assessor` measures `zmp_margin`,
+/// `cop_margin` and `capture_margin` to). `None` without area.
 #[must_use]
-pub fn support_polygon(s: &Sample, subject: &Subject) -> Option<ConvexPolygon<POLYGON_VERTICES>> {
-    let mut pts = [Vector2::zeros(); 10];
-    let mut n = 0;
-    let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
-    for f in &s.feet {
-        if f.contact.loaded().unwrap_or(!any_known) {
-            for p in foot_points(f, subject) {
-                if let Some(slot) = pts.get_mut(n) {
-                    *slot = p;
-                    n += 1;
-                }
-            }
-        }
-    }
-    ConvexPolygon::hull(pts.get(..n)?).ok()
-}
-
-fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
-    let cop = f.cop.xy();
-    let toe = f.toe.map(|t| t.xy());
-    let heel = f.heel.map(|h| h.xy());
-    let axis = match (heel, toe) {
-        (Some(h), Some(t)) if (t - h).norm() > 1e-3 => (t - h).normalize(),
-        _ => Vector2::new(1.0, 0.0),
-    };
-    let lateral = Vector2::new(-axis.y, axis.x);
-    let half_w = 0.5 * subject.foot_width;
-    match (heel, f.mt1, f.mt5, toe) {
-        (Some(h), Some(m1), Some(m5), Some(t)) => {
-            let hw = 0.6 * half_w;
-            [h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t]
-        }
-        _ => {
-            let back = cop - axis * subject.heel_to_cop;
-            let front = cop + axis * subject.cop_to_toe;
-            [
-                back + lateral * half_w,
-                back - lateral * half_w,
-                front + lateral * half_w,
-                front - lateral * half_w,
-                cop,
-            ]
-        }
-    }
+pub fn support_polygon(s: &Sample, subject: &Subject) -> Option<SupportPolygon> {
+    let mut polygon = SupportPolygon::default();
+    poise::support_polygon(&mut polygon, s, subject);
+    (!polygon.vertices().is_empty()).then_some(polygon)
 }
 
 #[cfg(test)]
