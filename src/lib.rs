@@ -63,7 +63,7 @@ pub use poise_saddle as saddle;
 pub use poise_saddle::Side;
 pub use poise_zmp as zmp;
 
-pub use assess::{Assessor, AssessorSettings, SupportPolygon, support_polygon};
+pub use assess::{Assessor, AssessorSettings, StreamState, SupportPolygon, support_polygon};
 pub use error::SettingsError;
 pub use events::{Detector, EventBuffer, EventKind, GaitEvent, StepMetrics};
 pub use frontend::{ContactSource, FrameOutput, FrontEndSettings, MarkerFrontEnd};

@@ -80,6 +80,26 @@ impl Assessor {
         &self.subject
     }
 
+    /// The stream state carried from one sample to the next: everything besides the
+    /// settings and subject that [`Assessor::assess`] reads. Two assessors with the same
+    /// settings, subject and stream state give the same verdicts on the same samples —
+    /// the seam test a chunked (parallel) run over one recording needs.
+    #[must_use]
+    pub fn stream_state(&self) -> StreamState {
+        StreamState {
+            last_t: self.last_t,
+            last_com: self.last_com,
+            step_width: self.step_width,
+        }
+    }
+
+    /// Continues from `state`, as if the samples that led to it had just been assessed.
+    pub fn resume(&mut self, state: StreamState) {
+        self.last_t = state.last_t;
+        self.last_com = state.last_com;
+        self.step_width = state.step_width;
+    }
+
     /// Forgets the stream state (previous sample, measured step width).
     pub fn reset(&mut self) {
         self.last_t = None;
@@ -192,6 +212,19 @@ impl Assessor {
     pub(crate) fn step_width(&self) -> f64 {
         self.step_width
     }
+}
+
+/// What an [`Assessor`] carries between samples ([`Assessor::stream_state`],
+/// [`Assessor::resume`]). `PartialEq` compares the values exactly (a NaN never compares
+/// equal, which only makes a seam test conservative).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StreamState {
+    /// Time of the last accepted sample (s), `None` before the first.
+    pub last_t: Option<f64>,
+    /// Time (s) and CoM (m, TS) of the last sample that reached the velocity estimate.
+    pub last_com: Option<(f64, Vector3<f64>)>,
+    /// Last measured step width (m), the default before the first double support.
+    pub step_width: f64,
 }
 
 fn arr(v: Vector2<f64>) -> [f64; 2] {
