@@ -2,9 +2,13 @@
 //! ever leaves a complete file under the final name.
 
 mod chunk;
+mod compress;
 mod read;
+mod records;
 mod write;
+mod writer;
 
 pub use chunk::{ChunkError, open_chunk};
 pub use read::{RECORD_LIMIT, ReadEnd, SkippedChunk, Visitor, read_mcap};
 pub use write::{AtomicFile, Compression, McapOut};
+pub use writer::{DEFAULT_CHUNK_SIZE, McapWriter};

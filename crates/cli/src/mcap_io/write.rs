@@ -7,7 +7,8 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use mcap::records::MessageHeader;
+
+use super::writer::McapWriter;
 
 /// A guard for a file written under a temporary name and renamed into place by
 /// [`AtomicFile::commit`]. Dropped without commit, the temporary file is removed.
@@ -89,19 +90,11 @@ pub enum Compression {
     Zstd,
 }
 
-/// An MCAP output file with JSON channels, written atomically.
+/// An MCAP output file, written atomically through [`McapWriter`].
+#[derive(Debug)]
 pub struct McapOut {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: McapWriter<BufWriter<File>>,
     file: AtomicFile,
-    seq: BTreeMap<u16, u32>,
-}
-
-impl std::fmt::Debug for McapOut {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("McapOut")
-            .field("file", &self.file)
-            .finish_non_exhaustive()
-    }
 }
 
 impl McapOut {
@@ -113,7 +106,7 @@ impl McapOut {
         Self::create_with_level(target, compression, 0)
     }
 
-    /// [`McapOut::create`] with a compression level (0: the library's default; zstd 1–22,
+    /// [`McapOut::create`] with a compression level (0: the codec's default; zstd 1–22,
     /// LZ4 3–12 for its high-compression mode, slower).
     ///
     /// # Errors
@@ -124,27 +117,14 @@ impl McapOut {
         level: u32,
     ) -> anyhow::Result<Self> {
         let (file, w) = AtomicFile::create(target)?;
-        let compression = match compression {
-            Compression::None => None,
-            Compression::Lz4 => Some(mcap::Compression::Lz4),
-            Compression::Zstd => Some(mcap::Compression::Zstd),
-        };
-        let writer = mcap::WriteOptions::new()
-            .compression(compression)
-            .compression_level(level)
-            // Each chunk carries its own CRC (checked by readers); a second pass over the
-            // whole data section for one more CRC costs ~3 % of `poise assess` and guards
-            // nothing a chunk CRC does not.
-            .calculate_data_section_crc(false)
-            .profile("")
-            .library(concat!("poise-cli ", env!("CARGO_PKG_VERSION")))
-            .create(w)
-            .context("cannot start the MCAP file")?;
-        Ok(Self {
-            writer,
-            file,
-            seq: BTreeMap::new(),
-        })
+        let writer = McapWriter::new(
+            w,
+            compression,
+            level,
+            concat!("poise-cli ", env!("CARGO_PKG_VERSION")),
+        )
+        .context("cannot start the MCAP file")?;
+        Ok(Self { writer, file })
     }
 
     /// Adds a channel with its schema; returns the channel id.
@@ -162,9 +142,7 @@ impl McapOut {
         let schema_id = self
             .writer
             .add_schema(schema, schema_encoding, schema_data)?;
-        Ok(self
-            .writer
-            .add_channel(schema_id, topic, encoding, &BTreeMap::new())?)
+        Ok(self.writer.add_channel(schema_id, topic, encoding)?)
     }
 
     /// Adds a JSON channel with a JSON Schema.
@@ -185,16 +163,9 @@ impl McapOut {
     /// # Errors
     /// When the MCAP writer fails.
     pub fn write(&mut self, channel_id: u16, log_time_ns: u64, data: &[u8]) -> anyhow::Result<()> {
-        let seq = self.seq.entry(channel_id).or_insert(0);
-        *seq = seq.wrapping_add(1);
-        let header = MessageHeader {
-            channel_id,
-            sequence: *seq,
-            log_time: log_time_ns,
-            publish_time: log_time_ns,
-        };
-        self.writer.write_to_known_channel(&header, data)?;
-        Ok(())
+        self.writer
+            .write(channel_id, log_time_ns, log_time_ns, data)
+            .with_context(|| format!("cannot write {}", self.file.tmp.display()))
     }
 
     /// Adds a metadata record.
@@ -202,10 +173,8 @@ impl McapOut {
     /// # Errors
     /// When the MCAP writer fails.
     pub fn metadata(&mut self, name: &str, pairs: BTreeMap<String, String>) -> anyhow::Result<()> {
-        self.writer.write_metadata(&mcap::records::Metadata {
-            name: name.to_owned(),
-            metadata: pairs,
-        })?;
+        self.writer
+            .metadata(name, pairs.iter().map(|(k, v)| (k.as_str(), v.as_str())))?;
         Ok(())
     }
 
@@ -213,11 +182,11 @@ impl McapOut {
     ///
     /// # Errors
     /// When writing the summary, flushing or renaming fails.
-    pub fn finish(mut self) -> anyhow::Result<()> {
-        self.writer
+    pub fn finish(self) -> anyhow::Result<()> {
+        let inner = self
+            .writer
             .finish()
             .context("cannot finish the MCAP file")?;
-        let inner = self.writer.into_inner();
         self.file.commit(inner)
     }
 }

@@ -1,0 +1,219 @@
+//! Chunk compression for the MCAP writer: one pass over a whole chunk into a reused
+//! buffer. LZ4 is written as an LZ4 frame (the MCAP "lz4" compression) of independent
+//! blocks, without the optional content checksum: the chunk's own CRC-32 already guards
+//! the records, so hashing them a second time buys nothing.
+
+use std::io;
+
+use super::write::Compression;
+
+/// Largest LZ4 frame block (block-size code 7), bytes.
+const LZ4_BLOCK_MAX: usize = 4 << 20;
+
+/// LZ4 frame descriptor flags: version 01, independent blocks, no block checksums, no
+/// content size, no content checksum, no dictionary (LZ4 frame format §"FLG byte").
+const LZ4_FLG: u8 = 0b0110_0000;
+/// Block maximum size 4 MiB (LZ4 frame format §"BD byte").
+const LZ4_BD: u8 = 0b0111_0000;
+
+/// xxHash32 of a short (< 16 bytes) input with seed 0 (xxHash spec, "XXH32 algorithm",
+/// steps 1, 4, 5 and 6), for the frame header checksum.
+const fn xxh32_short(input: &[u8]) -> u32 {
+    const P1: u32 = 0x9E37_79B1;
+    const P2: u32 = 0x85EB_CA77;
+    const P3: u32 = 0xC2B2_AE3D;
+    const P5: u32 = 0x1656_67B1;
+    let mut h = P5.wrapping_add(input.len() as u32);
+    let mut i = 0;
+    while i < input.len() {
+        h = h.wrapping_add((input[i] as u32).wrapping_mul(P5));
+        h = h.rotate_left(11).wrapping_mul(P1);
+        i += 1;
+    }
+    h ^= h >> 15;
+    h = h.wrapping_mul(P2);
+    h ^= h >> 13;
+    h = h.wrapping_mul(P3);
+    h ^= h >> 16;
+    h
+}
+
+/// The frame header: magic, FLG, BD and the header checksum, the second byte of the
+/// descriptor's xxHash32 (LZ4 frame format §"Header Checksum").
+const LZ4_FRAME_HEADER: [u8; 7] = [
+    0x04,
+    0x22,
+    0x4D,
+    0x18,
+    LZ4_FLG,
+    LZ4_BD,
+    (xxh32_short(&[LZ4_FLG, LZ4_BD]) >> 8) as u8,
+];
+
+enum Codec {
+    None,
+    Lz4(Option<lz4::block::CompressionMode>),
+    Zstd(Box<zstd::bulk::Compressor<'static>>),
+}
+
+/// Compresses whole chunks into a buffer it keeps.
+pub(super) struct ChunkCompressor {
+    codec: Codec,
+    out: Vec<u8>,
+}
+
+impl std::fmt::Debug for ChunkCompressor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ChunkCompressor")
+            .field("compression", &self.name())
+            .finish_non_exhaustive()
+    }
+}
+
+impl ChunkCompressor {
+    /// `level`: 0 for the codec's default; zstd 1–22; LZ4 3–12 selects LZ4 HC.
+    pub(super) fn new(compression: Compression, level: u32) -> io::Result<Self> {
+        let level = i32::try_from(level).unwrap_or(i32::MAX);
+        let codec = match compression {
+            Compression::None => Codec::None,
+            Compression::Lz4 => Codec::Lz4(
+                (level >= 3).then_some(lz4::block::CompressionMode::HIGHCOMPRESSION(level)),
+            ),
+            Compression::Zstd => Codec::Zstd(Box::new(zstd::bulk::Compressor::new(level)?)),
+        };
+        Ok(Self {
+            codec,
+            out: Vec::new(),
+        })
+    }
+
+    /// The MCAP compression name of the chunks written.
+    pub(super) fn name(&self) -> &'static str {
+        match self.codec {
+            Codec::None => "",
+            Codec::Lz4(_) => "lz4",
+            Codec::Zstd(_) => "zstd",
+        }
+    }
+
+    /// The chunk's stored bytes: `records` compressed (or `records` themselves).
+    pub(super) fn compress<'a>(&'a mut self, records: &'a [u8]) -> io::Result<&'a [u8]> {
+        match &mut self.codec {
+            Codec::None => Ok(records),
+            Codec::Lz4(mode) => {
+                let n = lz4_frame(records, *mode, &mut self.out)?;
+                Ok(self.out.get(..n).unwrap_or_default())
+            }
+            Codec::Zstd(z) => {
+                self.out.clear();
+                self.out
+                    .reserve(zstd::zstd_safe::compress_bound(records.len()));
+                z.compress_to_buffer(records, &mut self.out)?;
+                Ok(&self.out)
+            }
+        }
+    }
+}
+
+/// Writes `records` as an LZ4 frame into `out` (grown as needed, never shrunk, so its
+/// length is capacity, not content); returns the frame's length.
+fn lz4_frame(
+    records: &[u8],
+    mode: Option<lz4::block::CompressionMode>,
+    out: &mut Vec<u8>,
+) -> io::Result<usize> {
+    let blocks = records.len().div_ceil(LZ4_BLOCK_MAX).max(1);
+    let bound = lz4::block::compress_bound(LZ4_BLOCK_MAX.min(records.len()))?;
+    let need = LZ4_FRAME_HEADER.len() + blocks * (4 + bound) + 4;
+    if out.len() < need {
+        out.resize(need, 0);
+    }
+    let mut at = 0;
+    put(out, &mut at, &LZ4_FRAME_HEADER);
+    for block in records.chunks(LZ4_BLOCK_MAX) {
+        let body = at + 4;
+        let room = out.get_mut(body..).unwrap_or_default();
+        let n = lz4::block::compress_to_buffer(block, mode, false, room)?;
+        if n > 0 && n < block.len() {
+            put(out, &mut at, &(n as u32).to_le_bytes());
+            at += n;
+        } else {
+            // Incompressible: stored as is, flagged by the size's high bit.
+            put(out, &mut at, &(block.len() as u32 | 1 << 31).to_le_bytes());
+            put(out, &mut at, block);
+        }
+    }
+    put(out, &mut at, &0u32.to_le_bytes()); // end mark
+    Ok(at)
+}
+
+/// Copies `bytes` to `out[*at..]` (sized by the caller) and advances `at`.
+fn put(out: &mut [u8], at: &mut usize, bytes: &[u8]) {
+    if let Some(slot) = out.get_mut(*at..*at + bytes.len()) {
+        slot.copy_from_slice(bytes);
+    }
+    *at += bytes.len();
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Read;
+
+    use super::*;
+
+    fn sample_records() -> Vec<u8> {
+        (0..300_000u32)
+            .flat_map(|i| (i % 977).to_le_bytes())
+            .collect()
+    }
+
+    #[test]
+    fn lz4_frames_decode_with_the_reference_decoder() {
+        // Compressible, incompressible (pseudo-random) and empty inputs; more than one
+        // 4 MiB block.
+        let mut noise = Vec::new();
+        let mut x = 0x1234_5678u32;
+        for _ in 0..1_200_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            noise.extend_from_slice(&x.to_le_bytes());
+        }
+        for (records, level) in [
+            (sample_records(), 0),
+            (sample_records(), 9),
+            (noise, 0),
+            (Vec::new(), 0),
+        ] {
+            let mut c = ChunkCompressor::new(Compression::Lz4, level).expect("lz4");
+            let frame = c.compress(&records).expect("compress").to_vec();
+            let mut back = Vec::new();
+            lz4::Decoder::new(frame.as_slice())
+                .expect("header checksum accepted")
+                .read_to_end(&mut back)
+                .expect("decodes");
+            assert_eq!(back, records);
+        }
+    }
+
+    #[test]
+    fn zstd_and_none_round_trip() {
+        let records = sample_records();
+        let mut z = ChunkCompressor::new(Compression::Zstd, 0).expect("zstd");
+        let stored = z.compress(&records).expect("compress").to_vec();
+        assert!(stored.len() < records.len() / 4);
+        assert_eq!(
+            zstd::decode_all(stored.as_slice()).expect("decodes"),
+            records
+        );
+        let mut n = ChunkCompressor::new(Compression::None, 0).expect("none");
+        assert_eq!(n.compress(&records).expect("none"), records.as_slice());
+        assert_eq!(n.name(), "");
+    }
+
+    #[test]
+    fn header_checksum_matches_the_xxhash32_test_vector() {
+        // XXH32("", 0) = 0x02CC5D05 (xxHash reference test vector).
+        assert_eq!(xxh32_short(b""), 0x02CC_5D05);
+    }
+}
