@@ -33,8 +33,21 @@ pub fn joint_state(data: &[u8]) {
 /// JSON decoders of the input messages.
 pub fn json(data: &[u8]) {
     let _ = crate::assess::decode::marker_frame(data);
-    let _ =
+    let got =
         crate::assess::decode::body_state(&crate::assess::decode::ChannelKind::BodyStateJson, data);
+    // The hand-written BodyState decoder must agree with serde_json exactly: the same
+    // value (bit for bit) or the same error text.
+    let want: Result<crate::schema::BodyState, String> =
+        serde_json::from_slice(data).map_err(|e| e.to_string());
+    let same = match (&got, &want) {
+        (Ok(a), Ok(b)) => format!("{a:?}") == format!("{b:?}") && body_bits(a) == body_bits(b),
+        (Err(a), Err(b)) => a == b,
+        _ => false,
+    };
+    assert!(
+        same,
+        "BodyState JSON decoders disagree: {got:?} vs {want:?}"
+    );
     let _ = crate::assess::decode::force(data);
     let _ = crate::assess::decode::event(data);
 }
@@ -77,4 +90,16 @@ pub fn trc(data: &[u8]) {
         ..Default::default()
     };
     let _ = crate::import::parse_mot(&text, "fuzz.mot", &mut rec);
+}
+
+/// The numbers of a `BodyState` as bits (so that -0.0 and 0.0 differ).
+fn body_bits(b: &crate::schema::BodyState) -> Vec<u64> {
+    [b.com, b.com_velocity, b.left.cop, b.right.cop]
+        .iter()
+        .flat_map(|v| {
+            v.map_or([u64::MAX; 3], |v| {
+                [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+            })
+        })
+        .collect()
 }

@@ -104,12 +104,17 @@ fn joint_state_path_survives_random_input() {
 #[test]
 fn json_decoders_survive_random_input() {
     let (msgs, _, _) = read_all(&repo().join("examples/treadmill_events.mcap"));
-    let seeds: Vec<Vec<u8>> = msgs
+    let mut seeds: Vec<Vec<u8>> = msgs
         .iter()
         .step_by(97)
         .map(|m| m.data.clone())
         .take(20)
         .collect();
+    // BodyState seeds, for the hand-written decoder (checked against serde_json there).
+    for i in [0, 1, 250, 777] {
+        let b = poise_cli::synth::body_state(i, 1000.0, poise_cli::synth::Scenario::Overground);
+        seeds.push(serde_json::to_vec(&b).expect("json"));
+    }
     run_target("json", poise_cli::fuzz::json, &seeds, 5_000);
 }
 

@@ -128,7 +128,7 @@ pub fn marker_frame(data: &[u8]) -> Result<MarkerFrameRef<'_>, String> {
 pub fn body_state(kind: &ChannelKind, data: &[u8]) -> Result<BodyState, String> {
     match kind {
         ChannelKind::BodyStateCdr => cdr::decode_body_state(data).map_err(|e| e.to_string()),
-        _ => serde_json::from_slice(data).map_err(|e| e.to_string()),
+        _ => super::body_json::decode_body_state_json(data),
     }
 }
 

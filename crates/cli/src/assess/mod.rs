@@ -6,9 +6,11 @@
 //!                                  verdict CDR/JSON, scene (geometry: BoS, support polygon)
 //! ```
 
+pub mod body_json;
 pub mod decode;
 pub mod engine;
 pub mod geometry;
+mod json_scan;
 pub mod output;
 pub mod run;
 pub mod scene;

@@ -191,6 +191,70 @@ impl<'a> CdrReader<'a> {
     /// # Errors
     /// [`CdrError::Truncated`].
     pub fn vec3(&mut self, field: &'static str) -> Result<[f64; 3], CdrError> {
+        // The three doubles lie back to back after one alignment: read them as one slice
+        // (the hot path of BodyState logs); a short message takes the field-by-field
+        // path, which says exactly where it stops.
+        let aligned = self.pos.next_multiple_of(8);
+        if let Some(b) = self.body.get(aligned..aligned.saturating_add(24)) {
+            let at = |i: usize| {
+                let mut x = [0u8; 8];
+                x.copy_from_slice(&b[i..i + 8]);
+                if self.little {
+                    f64::from_le_bytes(x)
+                } else {
+                    f64::from_be_bytes(x)
+                }
+            };
+            let v = [at(0), at(8), at(16)];
+            self.pos = aligned + 24;
+            return Ok(v);
+        }
         Ok([self.f64(field)?, self.f64(field)?, self.f64(field)?])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CdrError, CdrReader};
+
+    /// `vec3` reads what three `f64` reads read, in both byte orders, after any
+    /// misalignment; a short message fails where the field-by-field read fails.
+    #[test]
+    fn vec3_is_three_f64_reads() {
+        let xs = [1.5f64, -0.0, 1e-300];
+        for little in [true, false] {
+            for pad in 0..8usize {
+                let mut msg = vec![0, u8::from(little), 0, 0];
+                msg.extend(std::iter::repeat_n(7u8, pad));
+                let at = 4 + pad.next_multiple_of(8);
+                msg.resize(at, 0);
+                for x in xs {
+                    msg.extend(if little {
+                        x.to_le_bytes()
+                    } else {
+                        x.to_be_bytes()
+                    });
+                }
+                let skip = |r: &mut CdrReader<'_>| {
+                    for _ in 0..pad {
+                        r.bool("pad").expect("pad");
+                    }
+                };
+                let mut r = CdrReader::new(&msg).expect("header");
+                skip(&mut r);
+                let v = r.vec3("v").expect("vec3");
+                assert_eq!(v.map(f64::to_bits), xs.map(f64::to_bits));
+                for cut in 1..=24 {
+                    let short = &msg[..msg.len() - cut];
+                    let mut a = CdrReader::new(short).expect("header");
+                    skip(&mut a);
+                    let mut b = CdrReader::new(short).expect("header");
+                    skip(&mut b);
+                    let slow: Result<[f64; 3], CdrError> =
+                        (|| Ok([b.f64("v")?, b.f64("v")?, b.f64("v")?]))();
+                    assert_eq!(a.vec3("v").err(), slow.err());
+                }
+            }
+        }
     }
 }
