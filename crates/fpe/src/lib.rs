@@ -55,7 +55,10 @@ pub use gait::{GaitPlan, GaitSummary, StepRecord, walk};
 pub use impact::{Impact, impact, inter_leg_cos, leg_angles};
 pub use lm::{LmSettings, LmStatus};
 pub use recovery::{Push, PushScenario, RecoveryModel, SipFromCog, push_scenario, sip_from_cog};
-pub use sfpe::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep, solve as sfpe};
+pub use sfpe::{
+    SfpeResult, SfpeSettings, SfpeStatus, SfpeStep, solve as sfpe,
+    solve_reference as sfpe_reference,
+};
 pub use simulate::{SimSettings, StepOutcome, accelerations, impact_about_b, rk4, simulate_step};
 pub use sip::{
     STANDARD_GRAVITY, Sip, SipState, inertia_in_leg_frame, landing_alpha, leg_frame, rot_y, rot_z,

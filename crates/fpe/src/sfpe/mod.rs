@@ -14,6 +14,7 @@
 //! the impact: θ_z⁻ = θ_z0 + ∫ γ/ω dθ, and the time to impact t = ∫ dθ/ω, both by an
 //! 8-point Gauss–Legendre quadrature over θ = θ₀ + (θ⁻ − θ₀) s² (regular at ω₀ = 0).
 
+mod approach;
 mod problem;
 mod types;
 
@@ -28,9 +29,31 @@ pub use types::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
 /// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
-/// the top or back; RK4, 20 ms steps, at most 1.5 s); that wait is included in
-/// `time_to_impact`. Errors only for unusable input; everything else is a status.
+/// the top or back, at most 1.5 s; in closed form by the conserved energy and vertical
+/// momentum, see `approach`); that wait is included in `time_to_impact`. Errors only
+/// for unusable input; everything else is a status.
 pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeResult, FpeError> {
+    solve_with(sip, now, settings, None)
+}
+
+/// The formulation of sessions 1–2, kept as a test oracle: the approach (ω < 0) flown by
+/// RK4 with steps of `rk4_step` seconds (0.02 s then) for at most 1.5 s. Not for use.
+#[doc(hidden)]
+pub fn solve_reference(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    rk4_step: f64,
+) -> Result<SfpeResult, FpeError> {
+    solve_with(sip, now, settings, Some(rk4_step))
+}
+
+fn solve_with(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    rk4_step: Option<f64>,
+) -> Result<SfpeResult, FpeError> {
     sip.validate()?;
     settings.validate()?;
     if !now.is_finite() {
@@ -55,9 +78,19 @@ pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeR
         return Ok(result);
     }
     if now.omega < 0.0 {
-        // Moving towards the pivot: fly on (RK4, 20 ms, ≤ 1.5 s) until it falls away,
-        // over the top or back, then solve from there; the wait joins time_to_impact.
-        let Some((sip2, st, wait)) = advance_to_fall(sip, now) else {
+        // Moving towards the pivot: fly on until it falls away, over the top or back
+        // (closed form, else RK4 20 ms, ≤ 1.5 s), then solve from there; the wait joins
+        // time_to_impact.
+        let closed = match rk4_step {
+            None => approach::approach(sip, now),
+            Some(_) => None,
+        };
+        let fall = match closed {
+            Some(approach::Approach::Falls(sip2, st, wait)) => Some((sip2, st, wait)),
+            Some(approach::Approach::NotFalling) => None,
+            None => advance_to_fall(sip, now, rk4_step.unwrap_or(0.02)),
+        };
+        let Some((sip2, st, wait)) = fall else {
             return Ok(result);
         };
         let mut r = solve_falling(&sip2, &st, settings, result)?;
@@ -67,12 +100,13 @@ pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeR
     solve_falling(sip, now, settings, result)
 }
 
-/// Flies the SIP until it falls away from upright (θ ω > 0); a state with θ < 0 is
-/// re-expressed with θ ≥ 0 (θ_z + π, the body inertia yawed by π with it).
-fn advance_to_fall(sip: &Sip, now: &SipState) -> Option<(Sip, SipState, f64)> {
-    let dt = 0.02;
+/// Flies the SIP by RK4 (steps of `dt`, 20 ms by default, ≤ 1.5 s) until it falls away from upright
+/// (θ ω > 0): the fallback of [`approach::approach`] and its test oracle. A state with
+/// θ < 0 is re-expressed with θ ≥ 0 (θ_z + π, the body inertia yawed by π with it).
+fn advance_to_fall(sip: &Sip, now: &SipState, dt: f64) -> Option<(Sip, SipState, f64)> {
+    let steps = libm::round(approach::MAX_WAIT / dt).clamp(1.0, 1e7) as u32;
     let mut st = *now;
-    for n in 1..=75 {
+    for n in 1..=steps {
         st = crate::simulate::rk4(sip, &st, dt);
         if !st.is_finite() || st.theta.abs() >= 1.2 {
             return None;

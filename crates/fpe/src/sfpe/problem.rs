@@ -8,7 +8,7 @@ use crate::math::{atan, cos, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
 /// Gauss–Legendre nodes and weights on [0, 1], 8 points.
-const GL8: [(f64, f64); 8] = {
+pub(super) const GL8: [(f64, f64); 8] = {
     const X: [f64; 4] = [
         0.183_434_642_495_649_8,
         0.525_532_409_916_329,

@@ -1,0 +1,78 @@
+//! Walking workloads for the SFPE benches and the `sfpe_walk` example: a synthetic walk
+//! (poise-saddle's eq. 5–7 CoM trajectory, 10 ms apart, the pivot on the foot nearest
+//! the XCoM as the Assessor picks it when it knows no contacts) or inputs from a CSV
+//! (`index, pivot xyz, com xyz, velocity xyz, heading[, trial, t, mass, height]`).
+#![allow(dead_code, unreachable_pub)]
+
+use nalgebra::Vector3;
+use poise_fpe::{Body, StepAdvisor, StepInput, StepSettings};
+
+/// One walking sample and the subject it belongs to.
+#[derive(Clone, Copy, Debug)]
+pub struct WalkInput {
+    /// The advisor's input.
+    pub input: StepInput,
+    /// Trial index (a new trial breaks the chain of consecutive samples).
+    pub trial: u32,
+    /// Subject mass (kg) and height (m).
+    pub mass: f64,
+    /// Subject height (m).
+    pub height: f64,
+}
+
+/// `n` samples of the synthetic walk, `dt` seconds apart (70 kg, 1.70 m).
+pub fn synthetic(n: usize, dt: f64) -> Vec<WalkInput> {
+    let gs = poise_saddle::GaitSettings::default();
+    let traj = poise_saddle::ComTrajectory::new(gs).expect("gait settings");
+    (0..n)
+        .filter_map(|i| {
+            let g = traj.sample(i as f64 * dt).ok()?;
+            let w0 = (9.80665 / g.com.z).sqrt();
+            let xcom = g.com.xy() + g.com_velocity.xy() / w0;
+            let foot = if (g.left - xcom).norm() <= (g.right - xcom).norm() {
+                g.left
+            } else {
+                g.right
+            };
+            let v = g.com_velocity;
+            Some(WalkInput {
+                input: StepInput {
+                    pivot: Vector3::new(foot.x, foot.y, 0.0),
+                    com: g.com,
+                    com_velocity: v,
+                    heading: v.y.atan2(v.x),
+                },
+                trial: 0,
+                mass: 70.0,
+                height: 1.70,
+            })
+        })
+        .collect()
+}
+
+/// Inputs from a CSV written by a local run of the Assessor (see the module docs).
+pub fn from_csv(text: &str) -> Vec<WalkInput> {
+    text.lines()
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            (v.len() >= 11).then(|| WalkInput {
+                input: StepInput {
+                    pivot: Vector3::new(v[1], v[2], v[3]),
+                    com: Vector3::new(v[4], v[5], v[6]),
+                    com_velocity: Vector3::new(v[7], v[8], v[9]),
+                    heading: v[10],
+                },
+                trial: v.get(11).map_or(0, |&t| t as u32),
+                mass: v.get(13).copied().unwrap_or(70.0),
+                height: v.get(14).copied().unwrap_or(1.70),
+            })
+        })
+        .collect()
+}
+
+/// The Assessor's advisor for a subject (max step 0.8 H, as its defaults).
+pub fn advisor(mass: f64, height: f64) -> StepAdvisor {
+    let mut s = StepSettings::default();
+    s.capture.max_step_length = 0.8 * height;
+    StepAdvisor::new(Body::anthropometric(mass, height).expect("body"), s).expect("advisor")
+}
