@@ -1,8 +1,8 @@
 //! After set-up, encoding a verdict (CDR and JSON), its Foxglove scene (with the BoS
 //! outline and the support polygon) and its reason allocates nothing; the whole output
-//! path (`Outputs` writing MCAP and CSV) allocates only the `mcap` writer's per-chunk
-//! bookkeeping (its message indexes start empty in every 1 MiB chunk: ~60 allocations
-//! a chunk), a few hundredths of an allocation per sample.
+//! path (`Outputs` writing MCAP and CSV) allocates only for the rare gait-event message
+//! and the growth of the MCAP writer's per-chunk index lists (its chunk buffer and
+//! message indexes are reused from chunk to chunk): under one allocation per 100 samples.
 //!
 //! A counting global allocator: this file is its own test binary; only the test's own
 //! thread is counted (the harness allocates on its main thread meanwhile).
@@ -158,12 +158,13 @@ fn the_output_path_allocates_far_less_than_once_per_sample() {
             }
         });
         // 10 000 samples at 1 kHz of ~0.4 KB (CDR) or ~1 KB (JSON), plus a 30 Hz scene:
-        // 5 to 10 chunks of 1 MiB at ~60 allocations each (measured: 306 and 556).
+        // 5 to 10 chunks of 1 MiB (measured: 17 and 6 allocations; the `mcap` crate's
+        // writer made 306 and 556).
         assert!(
-            n < 10_000 / 10,
+            n < 10_000 / 100,
             "{encoding:?}: {n} allocations in 10 000 samples"
         );
-        println!("{encoding:?}: {n} allocations in 10 000 samples (mcap chunk bookkeeping)");
+        println!("{encoding:?}: {n} allocations in 10 000 samples (events, index growth)");
         out.finish().expect("finish");
     }
     let _ = std::fs::remove_dir_all(&dir);

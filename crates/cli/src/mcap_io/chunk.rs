@@ -53,10 +53,13 @@ pub fn open_chunk(header: &ChunkHeader, data: &[u8], out: &mut Vec<u8>) -> Resul
     match header.compression.as_str() {
         "" => out.extend_from_slice(data),
         "zstd" => {
+            // One call into a buffer of the header's size (no streaming copies); a frame
+            // that decodes to more than that fails here, one that decodes to less is
+            // caught by the size check below.
             out.reserve(size);
-            let mut decoder =
-                zstd::stream::read::Decoder::new(data).map_err(|_| ChunkError::Decompression)?;
-            read_at_most(&mut decoder, out, size)?;
+            zstd::bulk::Decompressor::new()
+                .and_then(|mut d| d.decompress_to_buffer(data, out))
+                .map_err(|_| ChunkError::Decompression)?;
         }
         "lz4" => {
             out.reserve(size);

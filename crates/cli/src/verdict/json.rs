@@ -90,6 +90,10 @@ impl Json<'_> {
 
     pub(crate) fn num(&mut self, x: Option<f64>) {
         match x {
+            // The scene's many zeros and ones (ground z, orientations, colours): the text
+            // serde_json writes for them, without the shortest-digits search.
+            Some(v) if v.to_bits() == 0 => self.out.extend_from_slice(b"0.0"),
+            Some(1.0) => self.out.extend_from_slice(b"1.0"),
             Some(v) if v.is_finite() => {
                 let s = self.num.format_finite(v);
                 self.out.extend_from_slice(s.as_bytes());

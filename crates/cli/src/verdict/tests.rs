@@ -134,3 +134,13 @@ fn encodings_name_their_schemas() {
     assert_eq!(VerdictEncoding::Json.channel().3, "json");
     assert!(is_verdict_schema("poise.Verdict") && is_verdict_schema("poise/msg/Verdict"));
 }
+
+#[test]
+fn json_numbers_are_serde_jsons_text() {
+    for x in [0.0, -0.0, 1.0, -1.0, 0.5, 1e-7, 123.25, f64::MIN_POSITIVE, 1e300] {
+        let mut out = Vec::new();
+        super::json::Json::new(&mut out).num(Some(x));
+        let want = serde_json::to_string(&x).expect("serde");
+        assert_eq!(String::from_utf8(out).expect("utf8"), want, "{x}");
+    }
+}
