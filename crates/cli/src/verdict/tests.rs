@@ -137,7 +137,17 @@ fn encodings_name_their_schemas() {
 
 #[test]
 fn json_numbers_are_serde_jsons_text() {
-    for x in [0.0, -0.0, 1.0, -1.0, 0.5, 1e-7, 123.25, f64::MIN_POSITIVE, 1e300] {
+    for x in [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        1e-7,
+        123.25,
+        f64::MIN_POSITIVE,
+        1e300,
+    ] {
         let mut out = Vec::new();
         super::json::Json::new(&mut out).num(Some(x));
         let want = serde_json::to_string(&x).expect("serde");
