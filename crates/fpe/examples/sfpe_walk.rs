@@ -20,15 +20,22 @@ fn main() {
         Some(p) => walk::from_csv(&std::fs::read_to_string(p).expect("read inputs")),
         None => walk::synthetic(20_000, 0.01),
     };
+    let warm = args.iter().any(|a| a == "warm");
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-    let mut key = (f64::NAN, f64::NAN);
+    let mut key = (f64::NAN, f64::NAN, u32::MAX);
     let mut adv = walk::advisor(70.0, 1.70);
+    let mut hint = poise_fpe::SfpeHint::default();
     for w in &inputs {
-        if (w.mass, w.height) != key {
-            key = (w.mass, w.height);
+        if (w.mass, w.height, w.trial) != key {
+            key = (w.mass, w.height, w.trial);
             adv = walk::advisor(w.mass, w.height);
+            hint.clear();
         }
-        let r = adv.requirement(&w.input);
+        let r = if warm {
+            adv.requirement_warm(&w.input, &mut hint)
+        } else {
+            adv.requirement(&w.input)
+        };
         let k = match r {
             Ok(r) => format!("{r:?}")
                 .split([' ', '{', '('])
@@ -42,7 +49,57 @@ fn main() {
     println!("{} inputs: {counts:?}", inputs.len());
     if args.iter().any(|a| a == "compare") {
         compare(&inputs);
+        compare_warm(&inputs);
     }
+}
+
+/// Warm (one hint per trial, samples in order) against cold: statuses and the largest
+/// differences of the root and the landing point.
+fn compare_warm(inputs: &[walk::WalkInput]) {
+    use poise_fpe::*;
+    let mut tally: BTreeMap<String, usize> = BTreeMap::new();
+    let (mut dx, mut dl) = (0.0_f64, 0.0_f64);
+    let mut hint = SfpeHint::default();
+    let mut key = u32::MAX;
+    for w in inputs {
+        if w.trial != key {
+            key = w.trial;
+            hint.clear();
+        }
+        let adv = walk::advisor(w.mass, w.height);
+        let rel = w.input.com - w.input.pivot;
+        let (v, h, g) = (w.input.com_velocity, w.input.heading, STANDARD_GRAVITY);
+        let Ok(f) = sip_from_cog(&adv.body, &rel, &v, h, g, true) else {
+            continue;
+        };
+        let mut s = adv.settings.sfpe;
+        s.max_step_length = adv.settings.capture.max_step_length;
+        let (Ok(cold), Ok(warm)) = (
+            sfpe(&f.sip, &f.state, &s),
+            sfpe_warm(&f.sip, &f.state, &s, &mut hint),
+        ) else {
+            continue;
+        };
+        if cold.status != warm.status {
+            let k = format!("status {:?} cold, {:?} warm", cold.status, warm.status);
+            *tally.entry(k).or_default() += 1;
+        } else if cold.status == SfpeStatus::OneStep {
+            let d = (cold.step.landing - warm.step.landing).norm();
+            *tally
+                .entry(format!("OneStep, warm − cold landing {}", bucket(d)))
+                .or_default() += 1;
+            dl = dl.max(d);
+            if d < 1e-6 {
+                dx = dx.max((cold.step.alpha - warm.step.alpha).abs());
+                dx = dx.max((cold.step.alpha_z - warm.step.alpha_z).abs());
+            }
+        }
+    }
+    println!("warm vs cold:");
+    for (k, n) in &tally {
+        println!("  {k}: {n}");
+    }
+    println!("  max |Δα|, |Δα_z| (same root) {dx:.2e} rad, max |Δlanding| {dl:.2e} m");
 }
 
 /// Landing-point difference bucket (m).

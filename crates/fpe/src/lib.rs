@@ -56,8 +56,8 @@ pub use impact::{Impact, impact, inter_leg_cos, leg_angles};
 pub use lm::{LmSettings, LmStatus};
 pub use recovery::{Push, PushScenario, RecoveryModel, SipFromCog, push_scenario, sip_from_cog};
 pub use sfpe::{
-    SfpeResult, SfpeSettings, SfpeStatus, SfpeStep, solve as sfpe,
-    solve_reference as sfpe_reference,
+    SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep, solve as sfpe,
+    solve_reference as sfpe_reference, solve_warm as sfpe_warm,
 };
 pub use simulate::{SimSettings, StepOutcome, accelerations, impact_about_b, rk4, simulate_step};
 pub use sip::{

@@ -11,7 +11,7 @@ use crate::error::{FpeError, Quantity, finite};
 use crate::fpe2d::{Fpe2d, PlanarState, fpe2d};
 use crate::math::{cos, hypot, sin};
 use crate::recovery::{RecoveryModel, sip_from_cog};
-use crate::sfpe::{self, SfpeResult, SfpeSettings, SfpeStatus};
+use crate::sfpe::{self, SfpeHint, SfpeResult, SfpeSettings, SfpeStatus};
 
 /// One sample: where the CoM is and how it moves, relative to the stance pivot.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -124,7 +124,7 @@ impl StepAdvisor {
     /// Assesses one sample. `Err` only for unusable input (non-finite, CoM not above
     /// the pivot, tilt ≥ 1.2 rad).
     pub fn assess(&self, input: &StepInput) -> Result<StepAdvice, FpeError> {
-        let p = self.parts(input)?;
+        let p = self.parts(input, None)?;
         let f2 = fpe2d(
             &p.planar,
             self.body.mass,
@@ -149,7 +149,28 @@ impl StepAdvisor {
     /// same `Err` cases, without the planar FPE's solve unless the verdict falls back to it
     /// (the SFPE found no step and did not rule one out).
     pub fn requirement(&self, input: &StepInput) -> Result<StepRequirement, FpeError> {
-        let p = self.parts(input)?;
+        self.requirement_with(input, None)
+    }
+
+    /// [`StepAdvisor::requirement`] with the SFPE warm-started from `hint`, the previous
+    /// sample's root ([`crate::sfpe_warm`]): the same requirement to the solver's
+    /// tolerance, in fewer residual evaluations when consecutive samples are close (a
+    /// stream, 1–10 ms apart). Keep one hint per stream ([`SfpeHint::default`] to start
+    /// or after a gap); it is updated in place.
+    pub fn requirement_warm(
+        &self,
+        input: &StepInput,
+        hint: &mut SfpeHint,
+    ) -> Result<StepRequirement, FpeError> {
+        self.requirement_with(input, Some(hint))
+    }
+
+    fn requirement_with(
+        &self,
+        input: &StepInput,
+        hint: Option<&mut SfpeHint>,
+    ) -> Result<StepRequirement, FpeError> {
+        let p = self.parts(input, hint)?;
         let point = if falls_back(p.sfpe.status) {
             let g = self.settings.capture.gravity;
             let f2 = fpe2d(&p.planar, self.body.mass, p.i_perp, g)?;
@@ -161,7 +182,7 @@ impl StepAdvisor {
     }
 
     /// Everything but the planar FPE's solve (its input checks included).
-    fn parts(&self, input: &StepInput) -> Result<Parts, FpeError> {
+    fn parts(&self, input: &StepInput, hint: Option<&mut SfpeHint>) -> Result<Parts, FpeError> {
         let s = &self.settings;
         if input.pivot.iter().any(|x| !x.is_finite()) {
             return Err(FpeError::NotFinite(Quantity::Pivot));
@@ -200,7 +221,10 @@ impl StepAdvisor {
         let mut sfpe_settings = s.sfpe;
         sfpe_settings.max_step_length = s.capture.max_step_length;
         let sfpe = if from_cog.state.theta < 1.2 {
-            sfpe::solve(&from_cog.sip, &from_cog.state, &sfpe_settings)?
+            match hint {
+                Some(h) => sfpe::solve_warm(&from_cog.sip, &from_cog.state, &sfpe_settings, h)?,
+                None => sfpe::solve(&from_cog.sip, &from_cog.state, &sfpe_settings)?,
+            }
         } else {
             return Err(FpeError::OutOfRange(Quantity::ComPosition));
         };

@@ -1,5 +1,6 @@
 //! Zero allocations per solve: a counting global allocator around the per-sample path
-//! (StepAdvisor::assess: capture point, regions, planar FPE, SFPE) and the simulator.
+//! (StepAdvisor::assess: capture point, regions, planar FPE, SFPE; the warm-started
+//! requirement) and the simulator.
 
 use core::alloc::{GlobalAlloc, Layout};
 use core::sync::atomic::{AtomicUsize, Ordering};
@@ -41,6 +42,7 @@ fn no_allocation_per_solve() {
         STANDARD_GRAVITY,
     )
     .unwrap();
+    let mut hint = SfpeHint::default();
     let before = ALLOCS.load(Ordering::SeqCst);
     let mut found = 0;
     for k in 0..200 {
@@ -51,6 +53,7 @@ fn no_allocation_per_solve() {
             com_velocity: Vector3::new(0.6 * a.cos(), 0.6 * a.sin(), -0.03),
             heading: 0.0,
         };
+        let _ = adv.requirement_warm(&input, &mut hint);
         if let Ok(adv) = adv.assess(&input) {
             found += usize::from(matches!(adv.requirement, StepRequirement::Step { .. }));
         }

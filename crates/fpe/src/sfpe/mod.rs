@@ -15,17 +15,27 @@
 //! 8-point Gauss–Legendre quadrature over θ = θ₀ + (θ⁻ − θ₀) s² (regular at ω₀ = 0).
 
 mod approach;
+mod bracket;
+mod newton;
 mod problem;
 mod types;
 
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::{self, LmStatus};
 use crate::math::{sqrt, tan};
 use crate::sip::{Sip, SipState, rot_z};
 use problem::Problem;
-pub use types::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
+pub use types::{SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
+
+/// A warm start is tried when the previous root's residual is at most this (‖r‖∞,
+/// dimensionless): the new problem is close to the previous one.
+const WARM_RESIDUAL: f64 = 0.05;
+/// Newton–Broyden iterations allowed from a warm start before the cold path runs.
+const WARM_BUDGET: u32 = 6;
+/// … and from the cold start, before the LM runs.
+const COLD_BUDGET: u32 = 8;
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
 /// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
@@ -33,7 +43,21 @@ pub use types::{SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
 /// momentum, see `approach`); that wait is included in `time_to_impact`. Errors only
 /// for unusable input; everything else is a status.
 pub fn solve(sip: &Sip, now: &SipState, settings: &SfpeSettings) -> Result<SfpeResult, FpeError> {
-    solve_with(sip, now, settings, None)
+    solve_with(sip, now, settings, Method::FAST, None)
+}
+
+/// [`solve`] warm-started from `hint`, the previous sample's root (ruling of session 3):
+/// Newton–Broyden from it when its residual in the new problem is small, else the cold
+/// path; the same root to the solver's tolerance, the same statuses. `hint` is updated
+/// to this sample's root (or emptied when there is none). Use one hint per stream of
+/// consecutive samples; [`SfpeHint::default`] starts cold.
+pub fn solve_warm(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    hint: &mut SfpeHint,
+) -> Result<SfpeResult, FpeError> {
+    solve_with(sip, now, settings, Method::FAST, Some(hint))
 }
 
 /// The formulation of sessions 1–2, kept as a test oracle: the approach (ω < 0) flown by
@@ -45,15 +69,36 @@ pub fn solve_reference(
     settings: &SfpeSettings,
     rk4_step: f64,
 ) -> Result<SfpeResult, FpeError> {
-    solve_with(sip, now, settings, Some(rk4_step))
+    let m = Method {
+        rk4_step: Some(rk4_step),
+        newton: false,
+    };
+    solve_with(sip, now, settings, m, None)
+}
+
+/// How to solve: the approach by RK4 (step in s) or in closed form; Newton–Broyden in
+/// front of the LM or the LM alone.
+#[derive(Clone, Copy)]
+struct Method {
+    rk4_step: Option<f64>,
+    newton: bool,
+}
+
+impl Method {
+    const FAST: Self = Self {
+        rk4_step: None,
+        newton: true,
+    };
 }
 
 fn solve_with(
     sip: &Sip,
     now: &SipState,
     settings: &SfpeSettings,
-    rk4_step: Option<f64>,
+    m: Method,
+    hint: Option<&mut SfpeHint>,
 ) -> Result<SfpeResult, FpeError> {
+    let rk4_step = m.rk4_step;
     sip.validate()?;
     settings.validate()?;
     if !now.is_finite() {
@@ -93,11 +138,11 @@ fn solve_with(
         let Some((sip2, st, wait)) = fall else {
             return Ok(result);
         };
-        let mut r = solve_falling(&sip2, &st, settings, result)?;
+        let mut r = solve_falling(&sip2, &st, settings, result, m.newton, hint)?;
         r.step.time_to_impact += wait;
         return Ok(r);
     }
-    solve_falling(sip, now, settings, result)
+    solve_falling(sip, now, settings, result, m.newton, hint)
 }
 
 /// Flies the SIP by RK4 (steps of `dt`, 20 ms by default, ≤ 1.5 s) until it falls away from upright
@@ -135,6 +180,8 @@ fn solve_falling(
     now: &SipState,
     settings: &SfpeSettings,
     mut result: SfpeResult,
+    fast: bool,
+    hint: Option<&mut SfpeHint>,
 ) -> Result<SfpeResult, FpeError> {
     let rest = SipState {
         theta_z: 0.0,
@@ -155,29 +202,80 @@ fn solve_falling(
         result.status = SfpeStatus::BeyondStepBound;
         return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
     }
-    // Start: eq. 27 along α at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by a
-    // few Illinois steps (the LM then mostly has α_z and the last digits to find).
-    let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0)).x;
-    let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
-    let a0 = if !(r_lo.is_finite() && r_hi.is_finite()) {
-        0.5 * (a_lo + a_hi)
-    } else if r_lo <= 0.0 {
-        a_lo
-    } else if r_hi >= 0.0 {
-        a_hi
-    } else {
-        crate::fpe2d::illinois(r1, a_lo, a_hi, r_lo, r_hi, 6)
-    };
     let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
-    let out = lm::solve(
-        |x| p.residual(x),
-        Vector2::new(a0, 0.0),
+    let tol = settings.lm.tolerance;
+    let search = |budget| newton::Search {
         lo,
         hi,
-        &settings.lm,
-    );
+        tolerance: tol,
+        budget,
+    };
+    let res = |x: &Vector2<f64>| p.residual(x);
+    let fd = settings.lm.fd_step;
+    // Warm start: the caller's previous root, Newton–Broyden from its Jacobian.
+    let mut root = None;
+    let mut warm_from = None;
+    if fast
+        && let Some(h) = hint.as_deref()
+        && let Some(x) = h.start()
+    {
+        let r = res(&x);
+        if r.amax() <= WARM_RESIDUAL {
+            let j = h.jacobian().unwrap_or_else(|| {
+                Matrix2::from_columns(&[
+                    newton::fd_column(res, &x, &r, 0, fd, a_hi),
+                    newton::fd_column(res, &x, &r, 1, fd, az),
+                ])
+            });
+            root = newton::newton(res, x, r, j, &search(WARM_BUDGET));
+            warm_from = root.and(h.root());
+        }
+    }
+    // Cold start: eq. 27 along α at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by a
+    // few Illinois steps; then Newton–Broyden from the last of them (the α column of the
+    // Jacobian from its last secant, the α_z column by one forward difference). Where
+    // that does not converge inside the box, the bounded LM from the Illinois estimate
+    // decides (and names the status), as before.
+    let mut a0 = 0.5 * (a_lo + a_hi);
+    if root.is_none() {
+        let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0));
+        let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+        if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
+        } else if r_lo.x <= 0.0 {
+            a0 = a_lo;
+        } else if r_hi.x >= 0.0 {
+            a0 = a_hi;
+        } else {
+            let b = bracket::illinois(r1, (a_lo, r_lo), (a_hi, r_hi), 6);
+            a0 = b.estimate;
+            if fast {
+                let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
+                let x = Vector2::new(a1, 0.0);
+                let col0 = (r1v - r2v) / (a1 - a2);
+                let col1 = newton::fd_column(res, &x, &r1v, 1, fd, az);
+                let j = Matrix2::from_columns(&[col0, col1]);
+                root = newton::newton(res, x, r1v, j, &search(COLD_BUDGET));
+            }
+        }
+    }
+    if let Some(root) = root {
+        result.iterations = root.iterations;
+        result.status = SfpeStatus::OneStep;
+        let mut r = finish(&p, now, root.x, result);
+        if r.step.post.omega * r.step.post.theta >= 0.0 {
+            r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
+        }
+        if let Some(h) = hint {
+            *h = if r.status == SfpeStatus::OneStep {
+                SfpeHint::new(root.x, warm_from, Some(root.jacobian))
+            } else {
+                SfpeHint::default()
+            };
+        }
+        return Ok(r);
+    }
+    let out = lm::solve(res, Vector2::new(a0, 0.0), lo, hi, &settings.lm);
     result.iterations = out.iterations;
-    let tol = settings.lm.tolerance;
     result.status = match out.status {
         LmStatus::Converged => SfpeStatus::OneStep,
         _ if out.x.x >= a_hi - 1e-9 && out.r.x > tol => SfpeStatus::BeyondStepBound,
@@ -188,6 +286,13 @@ fn solve_falling(
     let mut r = finish(&p, now, out.x, result);
     if r.status == SfpeStatus::OneStep && r.step.post.omega * r.step.post.theta >= 0.0 {
         r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
+    }
+    if let Some(h) = hint {
+        *h = if r.status == SfpeStatus::OneStep {
+            SfpeHint::new(out.x, None, None)
+        } else {
+            SfpeHint::default()
+        };
     }
     Ok(r)
 }

@@ -1,6 +1,6 @@
 //! Settings, status and result types of the SFPE.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix2, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{FpeError, Quantity, positive};
@@ -122,4 +122,60 @@ pub struct SfpeResult {
     pub max_equation_residual: f64,
     /// Solver iterations used (≤ the cap).
     pub iterations: u32,
+}
+
+/// A caller-held warm start of the SFPE ([`crate::sfpe_warm`]): the previous sample's
+/// root (α, α_z) of eq. 27–28, the one before it when that was warm too (the start is
+/// then extrapolated linearly), and, when known, the Jacobian there. `Copy`, no heap;
+/// [`SfpeHint::default`] is empty (a cold start).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SfpeHint {
+    /// (α, α_z) (rad), if a root is held.
+    root: Option<[f64; 2]>,
+    /// The root of the sample before (rad), if it was reached warm from it.
+    previous: Option<[f64; 2]>,
+    /// ∂(r₂₇, r₂₈)/∂(α, α_z) (per rad) column-major, if known.
+    jacobian: Option<[f64; 4]>,
+}
+
+impl SfpeHint {
+    pub(crate) fn new(
+        root: Vector2<f64>,
+        previous: Option<Vector2<f64>>,
+        jacobian: Option<Matrix2<f64>>,
+    ) -> Self {
+        Self {
+            root: Some([root.x, root.y]),
+            previous: previous.map(|p| [p.x, p.y]),
+            jacobian: jacobian.map(|j| [j[(0, 0)], j[(1, 0)], j[(0, 1)], j[(1, 1)]]),
+        }
+    }
+
+    /// The held root (α, α_z) (rad), if any.
+    #[must_use]
+    pub fn root(&self) -> Option<Vector2<f64>> {
+        self.root.map(|[a, z]| Vector2::new(a, z))
+    }
+
+    /// Where the next warm start begins (rad): the held root, extrapolated linearly from
+    /// the one before when there is one (samples equally spaced in a stream).
+    #[must_use]
+    pub fn start(&self) -> Option<Vector2<f64>> {
+        let x = self.root()?;
+        Some(match self.previous {
+            Some([a, z]) => 2.0 * x - Vector2::new(a, z),
+            None => x,
+        })
+    }
+
+    /// The held Jacobian of eq. 27–28 at the root (per rad), if known.
+    #[must_use]
+    pub fn jacobian(&self) -> Option<Matrix2<f64>> {
+        self.jacobian.map(|[a, b, c, d]| Matrix2::new(a, c, b, d))
+    }
+
+    /// Forgets the root: the next solve starts cold.
+    pub fn clear(&mut self) {
+        *self = Self::default();
+    }
 }
