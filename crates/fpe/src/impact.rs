@@ -12,8 +12,8 @@
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::math::{acos_clamped, atan2, cos, sin, wrap_angle};
-use crate::sip::{Sip, SipState, leg_frame};
+use crate::math::{acos_clamped, atan2, sin_cos, wrap_angle};
+use crate::sip::{Sip, SipState, swing_leg_direction};
 
 /// Result of one impact and pivot switch.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -79,17 +79,24 @@ pub fn leg_angles(r: &Vector3<f64>, theta_z_ref: f64) -> (f64, f64) {
 #[must_use]
 pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Impact> {
     let m = sip.mass;
-    let rf = leg_frame(pre.theta_z, pre.theta);
+    let l = sip.length;
+    // Each angle's sine and cosine once: F = R_z(θ_z) R_y(θ), the COG L F ẑ, the foot
+    // B = COG − L F d(α, α_z) (the same placement as [`Sip::swing_foot`]).
+    let (st, ct) = sin_cos(pre.theta);
+    let (sz, cz) = sin_cos(pre.theta_z);
+    let rf = frame(sz, cz, st, ct);
     let iw = rf * sip.inertia * rf.transpose();
-    let r_ag = sip.cog(pre.theta_z, pre.theta);
-    let b = sip.swing_foot(pre.theta_z, pre.theta, alpha, alpha_z);
+    let r_ag = Vector3::new(st * cz, st * sz, ct) * l;
+    let b = r_ag - rf * swing_leg_direction(alpha, alpha_z) * l;
     let r_bg = r_ag - b;
-    let y_pre = Vector3::new(-sin(pre.theta_z), cos(pre.theta_z), 0.0);
+    let y_pre = Vector3::new(-sz, cz, 0.0);
     let w_pre = Vector3::z() * pre.gamma + y_pre * pre.omega;
     let v_pre = w_pre.cross(&r_ag);
 
     let (tz, th) = leg_angles(&r_bg, pre.theta_z);
-    let y_post = Vector3::new(-sin(tz), cos(tz), 0.0);
+    let (stz, ctz) = sin_cos(tz);
+    let (sth, cth) = sin_cos(th);
+    let y_post = Vector3::new(-stz, ctz, 0.0);
     // Post-impact partial velocities (v_G, Ω) for u = (ω, γ) about B.
     let s = [
         (y_post.cross(&r_bg), y_post),
@@ -108,7 +115,7 @@ pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Imp
     let u = solve2(&p, &rhs)?;
     let v_post = s[0].0 * u.x + s[1].0 * u.y;
     let w_post = s[0].1 * u.x + s[1].1 * u.y;
-    let rf_post = leg_frame(tz, th);
+    let rf_post = frame(stz, ctz, sth, cth);
     let post_inertia = rf_post.transpose() * iw * rf_post;
     let kinetic_before = 0.5 * m * v_pre.norm_squared() + 0.5 * w_pre.dot(&(iw * w_pre));
     let kinetic_after = 0.5 * u.dot(&(p * u));
@@ -129,6 +136,11 @@ pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Imp
         trailing_foot_vz: trailing.z,
     };
     (out.post.is_finite() && out.kinetic_after.is_finite()).then_some(out)
+}
+
+/// F = R_z(θ_z) R_y(θ) from the sines and cosines (see [`crate::leg_frame`]).
+fn frame(sz: f64, cz: f64, st: f64, ct: f64) -> Matrix3<f64> {
+    Matrix3::new(cz * ct, -sz, cz * st, sz * ct, cz, sz * st, -st, 0.0, ct)
 }
 
 /// Solves a 2×2 system, `None` if (relatively) singular or not finite.
@@ -156,7 +168,8 @@ pub fn inter_leg_cos(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sip::{STANDARD_GRAVITY, landing_alpha};
+    use crate::math::{cos, sin};
+    use crate::sip::{STANDARD_GRAVITY, landing_alpha, leg_frame};
 
     fn sip(i: Matrix3<f64>) -> Sip {
         Sip::new(70.0, 1.0, i, STANDARD_GRAVITY).unwrap()

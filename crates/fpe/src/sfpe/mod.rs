@@ -24,7 +24,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::{self, LmStatus};
-use crate::math::{sqrt, tan};
+use crate::math::{cos, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState, rot_z};
 use problem::Problem;
 pub use types::{SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
@@ -309,15 +309,20 @@ fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResu
     let landing = rot * imp.new_pivot;
     let sip = p.sip;
     let e = sip.upright_energy();
-    let te = imp.kinetic_after + sip.potential_energy(pre.theta);
-    let kref = sip.mass * sip.length * sqrt(sip.gravity * sip.length);
+    // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
+    let (s, c) = sin_cos(pre.theta);
+    let mm = sip.mass_matrix_sc(s, c);
+    let u = Vector2::new(pre.omega, pre.gamma);
+    let (sa, ca) = sin_cos(x.x);
+    let te = imp.kinetic_after + e * c;
+    let kref = p.kref;
     let pre_w = SipState { theta_z: tz, ..pre };
     let res = [
-        (sip.total_energy(&pre) - p.t0) / e,                     // eq. 21
-        sip.swing_foot_height(pre.theta, x.x, x.y) / sip.length, // eq. 22
-        (sip.vertical_momentum(&pre) - p.k0) / kref,             // eq. 23
-        (te - e) / e,                                            // eq. 27
-        imp.vertical_momentum_after / kref,                      // eq. 28
+        (0.5 * u.dot(&(mm * u)) + e * c - p.t0) / e, // eq. 21
+        c * (1.0 - ca) - s * sa * cos(x.y),          // eq. 22 (B_z / L)
+        ((mm * u).y - p.k0) / kref,                  // eq. 23
+        (te - e) / e,                                // eq. 27
+        imp.vertical_momentum_after / kref,          // eq. 28
     ];
     result.max_equation_residual = res.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
     result.post_inertia = imp.post_inertia;

@@ -1,7 +1,7 @@
 //! The reduced SFPE problem: eq. 21–23 in closed form, the lean residual of eq. 27–28
 //! and the free-flight quadrature that fixes θ_z⁻ and the time to impact.
 
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Vector2, Vector3};
 
 use crate::impact::{Impact, impact};
 use crate::math::{atan, cos, sin_cos, sqrt, tan};
@@ -65,7 +65,8 @@ impl Problem<'_> {
     /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`impact()`] in the
     /// pre-impact heading frame (θ_z⁻ = 0), four transcendentals per call:
     /// tan θ⁻ = tan(α/2)/cos α_z; k^γ⁺ = ẑ·H_B⁻ (the γ row of P⁺u⁺ = Sᵀ𝕄ν⁻);
-    /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both.
+    /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both. The inertia terms
+    /// are taken in the leg frame (aᵀ I_F b with a = R_yᵀ v), so I_W is never formed.
     pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
@@ -77,34 +78,39 @@ impl Problem<'_> {
         let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
             return nan;
         };
-        let ry = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
-        let iw = ry * sip.inertia * ry.transpose();
         let l = sip.length;
+        // Heading frame (θ_z⁻ = 0): R_y(θ⁻) takes leg-frame vectors to it, so with
+        // a = R_yᵀ v the rotational terms vᵀ I_W w are aᵀ I_F b — no I_W to build.
+        let to_leg = |v: &Vector3<f64>| Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z);
         let r_ag = Vector3::new(s * l, 0.0, c * l);
-        let r_bg = ry * Vector3::new(-sa * cz, -sa * sz, ca) * l;
+        // r_BG = R_y(θ⁻) (−sin α cos α_z, −sin α sin α_z, cos α) L.
+        let (bx, by, bz) = (-sa * cz * l, -sa * sz * l, ca * l);
+        let r_bg = Vector3::new(c * bx + s * bz, by, -s * bx + c * bz);
         let w_pre = Vector3::new(0.0, w, g);
         let v_pre = w_pre.cross(&r_ag);
-        let rh = crate::math::hypot(r_bg.x, r_bg.y);
+        let rh = sqrt(r_bg.x * r_bg.x + r_bg.y * r_bg.y);
         let y2 = if rh > 0.0 {
             Vector3::new(-r_bg.y / rh, r_bg.x / rh, 0.0)
         } else {
             Vector3::y()
         };
-        let z = Vector3::z();
         let m = sip.mass;
-        let sv = [y2.cross(&r_bg), z.cross(&r_bg)];
-        let sw = [y2, z];
-        // I_W times each angular velocity once (three products, not six).
-        let (i0, i1, iw_pre) = (iw * sw[0], iw * sw[1], iw * w_pre);
-        let dot =
-            |i: usize, v: &Vector3<f64>, iwv: &Vector3<f64>| m * sv[i].dot(v) + sw[i].dot(iwv);
+        let i = &sip.inertia;
+        // Post-impact partial velocities (ŷ″ × r_BG, ŷ″) and (ẑ × r_BG, ẑ).
+        let sv0 = y2.cross(&r_bg);
+        let sv1 = Vector3::new(-r_bg.y, r_bg.x, 0.0);
+        let (a0, a1, b) = (to_leg(&y2), to_leg(&Vector3::z()), to_leg(&w_pre));
+        let (ia0, ia1) = (i * a0, i * a1);
         let p = Matrix2::new(
-            dot(0, &sv[0], &i0),
-            dot(0, &sv[1], &i1),
-            dot(1, &sv[0], &i0),
-            dot(1, &sv[1], &i1),
+            m * sv0.dot(&sv0) + a0.dot(&ia0),
+            m * sv0.dot(&sv1) + a1.dot(&ia0),
+            m * sv1.dot(&sv0) + a0.dot(&ia1),
+            m * sv1.dot(&sv1) + a1.dot(&ia1),
         );
-        let rhs = Vector2::new(dot(0, &v_pre, &iw_pre), dot(1, &v_pre, &iw_pre));
+        let rhs = Vector2::new(
+            m * sv0.dot(&v_pre) + b.dot(&ia0),
+            m * sv1.dot(&v_pre) + b.dot(&ia1),
+        );
         let Some(u) = crate::impact::solve2(&p, &rhs) else {
             return nan;
         };
