@@ -7,9 +7,11 @@
 #
 # poise rows, per input encoding:
 #   default  -o OUT.mcap with the defaults: CDR verdicts (poise/msg/Verdict), a 30 Hz
-#            Foxglove scene (BoS outline, support polygon), LZ4 chunks
-#   none     the same with --compression none (the fastest output)
-#   json     the same with --verdict-encoding json
+#            Foxglove scene (BoS outline, support polygon), the default compression
+#   lz4      the same with --compression lz4
+#   zstd     the same with --compression zstd
+#   none     the same with --compression none
+#   json     the default with --verdict-encoding json
 #   no-out   no output file (read, decode, assess, summary only)
 # Python: iterate the raw messages (mcap's own record and chunk decoding), then the same
 # with each payload decoded (json.loads for JSON; struct.unpack of the CDR fields).
@@ -71,11 +73,11 @@ with open(sys.argv[1], 'rb') as f:
         n += 1
 assert n == $N, n" "$IN" "$enc")
   py_dec=$(sum "$du" "$ds")
-  for out in default none json no-out; do
+  for out in default lz4 zstd none json no-out; do
     OUT="$WORK/out-$enc-$out.mcap"
     case "$out" in
       default) args=(-o "$OUT") ;;
-      none) args=(-o "$OUT" --compression none) ;;
+      lz4 | zstd | none) args=(-o "$OUT" --compression "$out") ;;
       json) args=(-o "$OUT" --verdict-encoding json) ;;
       no-out) args=() ;;
     esac

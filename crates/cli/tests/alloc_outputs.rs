@@ -19,7 +19,9 @@ use poise_cli::assess::{OutputSettings, Outputs, Sink};
 use poise_cli::cdr::CdrWriter;
 use poise_cli::mcap_io::Compression;
 use poise_cli::synth::{Scenario, body_state};
-use poise_cli::verdict::{VerdictEncoding, VerdictMsg, encode_cdr, write_json, write_reason};
+use poise_cli::verdict::{
+    VerdictEncoding, VerdictMsg, encode_cdr, encode_verdict_cdr, write_json, write_reason,
+};
 
 struct Counting;
 
@@ -109,6 +111,9 @@ fn encoding_a_verdict_and_its_scene_allocates_nothing() {
         write_reason(v.reason, &mut reason);
         let m = VerdictMsg::new(*ns, "/body", v, Some(s), Some(&reason));
         encode_cdr(&m, &mut cdr);
+        let n = cdr.bytes().len();
+        encode_verdict_cdr(*ns, "/body", v, Some(s), &reason, &mut cdr);
+        assert_eq!(cdr.bytes().len(), n);
         json.clear();
         write_json(&m, &mut json);
         scene_buf.clear();

@@ -16,7 +16,8 @@ use crate::cdr::CdrWriter;
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
 use crate::schema::{self, GaitEventMsg, Time};
 use crate::verdict::{
-    VerdictEncoding, VerdictMsg, class_name, encode_cdr, phase_name, write_json, write_reason,
+    VerdictEncoding, VerdictMsg, class_name, encode_verdict_cdr, phase_name, write_json,
+    write_reason,
 };
 
 /// Topic of the verdicts.
@@ -248,13 +249,13 @@ impl Sink for Outputs {
             .get(usize::from(channel))
             .map_or("", String::as_str);
         if let Some(m) = self.mcap.as_mut() {
-            let msg = VerdictMsg::new(log_ns, source, v, sample, Some(reason));
             match m.encoding {
                 VerdictEncoding::Cdr => {
-                    encode_cdr(&msg, &mut b.cdr);
+                    encode_verdict_cdr(log_ns, source, v, sample, reason, &mut b.cdr);
                     m.out.write(m.verdict, log_ns, b.cdr.bytes())?;
                 }
                 VerdictEncoding::Json => {
+                    let msg = VerdictMsg::new(log_ns, source, v, sample, Some(reason));
                     b.bytes.clear();
                     write_json(&msg, &mut b.bytes);
                     m.out.write(m.verdict, log_ns, &b.bytes)?;

@@ -10,6 +10,7 @@ use std::borrow::Cow;
 use super::VerdictMsg;
 use crate::cdr::{CdrError, CdrReader, CdrWriter};
 use crate::schema::Time;
+use poise::{Sample, Verdict};
 
 /// The `ros2msg` schema text of `poise/msg/Verdict`, as written into MCAP schema records.
 pub const VERDICT_ROS2MSG: &str = "\
@@ -121,6 +122,81 @@ pub fn encode_cdr(m: &VerdictMsg<'_>, w: &mut CdrWriter) {
     ])
     .u32(m.substitutions)
     .bool(m.swing_clamped);
+}
+
+/// [`encode_cdr`] of `VerdictMsg::new(log_ns, source, v, sample, Some(reason))`, the same
+/// bytes, straight from the verdict (the per-sample path of `poise assess`: no
+/// intermediate message with its `Option`s).
+pub fn encode_verdict_cdr(
+    log_ns: u64,
+    source: &str,
+    v: &Verdict,
+    sample: Option<&Sample>,
+    reason: &str,
+    w: &mut CdrWriter,
+) {
+    let t = Time::from_nanos(log_ns);
+    let w = w.start();
+    w.i32(i32::try_from(t.sec).unwrap_or(i32::MAX))
+        .u32(t.nsec)
+        .string(source)
+        .string(super::class_name(v.class))
+        .string(reason)
+        .string(super::phase_name(v.phase));
+    // Not computed (non-finite) is NaN, as `encode_cdr` writes a `None`.
+    let n = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    let (com, feet) = match sample {
+        Some(s) => (
+            [s.com.x, s.com.y, s.com.z],
+            [
+                s.feet[0].cop.x,
+                s.feet[0].cop.y,
+                s.feet[1].cop.x,
+                s.feet[1].cop.y,
+            ],
+        ),
+        None => ([f64::NAN; 3], [f64::NAN; 4]),
+    };
+    w.f64s(&[
+        n(com[0]),
+        n(com[1]),
+        n(com[2]),
+        n(feet[0]),
+        n(feet[1]),
+        n(feet[2]),
+        n(feet[3]),
+        n(v.saddle_point[0]),
+        n(v.saddle_point[1]),
+        n(v.saddle_heading),
+        n(v.cop_distance),
+        n(v.com_ss[0]),
+        n(v.com_ss[1]),
+        n(v.xcom[0]),
+        n(v.xcom[1]),
+        n(v.xcom_ss[0]),
+        n(v.xcom_ss[1]),
+        n(v.omega0),
+        n(v.potential_energy),
+        n(v.com_margin),
+        n(v.xcom_margin),
+        n(v.mos_ml[0]),
+        n(v.mos_ml[1]),
+        n(v.zmp[0]),
+        n(v.zmp[1]),
+        n(v.zmp_margin),
+        n(v.cop[0]),
+        n(v.cop[1]),
+        n(v.cop_margin),
+        n(v.capture_margin),
+        n(v.step_length_required),
+        n(v.step_target[0]),
+        n(v.step_target[1]),
+        n(v.swing_landing[0]),
+        n(v.swing_landing[1]),
+        n(v.landing_margin),
+    ])
+    .u32(v.substitutions.0)
+    .bool(v.swing_clamped);
 }
 
 /// Decodes a `poise/msg/Verdict` CDR message (either byte order), borrowing its strings.

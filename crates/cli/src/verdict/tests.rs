@@ -154,3 +154,55 @@ fn json_numbers_are_serde_jsons_text() {
         assert_eq!(String::from_utf8(out).expect("utf8"), want, "{x}");
     }
 }
+
+/// The direct CDR encoder writes the bytes of `encode_cdr(VerdictMsg::new(..))` for
+/// stable, stepping and invalid samples, with and without the sample.
+#[test]
+fn direct_cdr_encoding_is_the_message_encoding() {
+    use nalgebra::Vector3;
+    use poise::{Assessor, AssessorSettings, Contact, FootSample, Sample, Subject};
+
+    use crate::cdr::CdrWriter;
+    use crate::synth::{Scenario, body_state};
+
+    let mut a = Assessor::new(AssessorSettings::default(), Subject::default()).expect("assessor");
+    let (mut direct, mut via) = (CdrWriter::default(), CdrWriter::default());
+    let mut reason = String::new();
+    for i in 0..3000u64 {
+        let b = body_state(i, 1000.0, Scenario::Overground);
+        let v3 = |p: Option<crate::schema::Vec3>| {
+            p.map_or(Vector3::from_element(f64::NAN), |p| {
+                Vector3::new(p.x, p.y, p.z)
+            })
+        };
+        let foot = |f: &crate::schema::FootState| {
+            FootSample::from_cop(
+                v3(f.cop),
+                if f.contact { Contact::On } else { Contact::Off },
+            )
+        };
+        let mut s = Sample::new(
+            b.timestamp.seconds(),
+            v3(b.com),
+            Some(v3(b.com_velocity)),
+            [foot(&b.left), foot(&b.right)],
+        );
+        if i % 7 == 0 {
+            s.com.x = f64::NAN;
+        }
+        if i % 11 == 0 {
+            s.feet[1].cop.y = f64::INFINITY;
+        }
+        let v = a.assess(&s);
+        write_reason(v.reason, &mut reason);
+        let ns = b.timestamp.to_nanos() + (i % 3) * 5_000_000_000;
+        for sample in [Some(&s), None] {
+            super::encode_verdict_cdr(ns, "/body", &v, sample, &reason, &mut direct);
+            encode_cdr(
+                &VerdictMsg::new(ns, "/body", &v, sample, Some(&reason)),
+                &mut via,
+            );
+            assert_eq!(direct.bytes(), via.bytes(), "sample {i}");
+        }
+    }
+}
