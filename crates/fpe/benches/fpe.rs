@@ -1,5 +1,9 @@
-//! Criterion benchmarks: SFPE solve over seeded pushes, the per-sample advisor, capture
-//! point and capture regions. Short runs (`--warm-up-time 1 --measurement-time 3`).
+//! Criterion benchmarks: SFPE solve over seeded pushes, the per-sample advisor (also over
+//! a synthetic walk, cold and warm-started), capture point and capture regions. Short
+//! runs (`--warm-up-time 1 --measurement-time 3`).
+
+#[path = "common/walk.rs"]
+mod walk;
 
 use core::hint::black_box;
 use core::time::Duration;
@@ -76,6 +80,28 @@ fn bench(c: &mut Criterion) {
     };
     g.bench_function("step_advisor_requirement_walking", |b| {
         b.iter(|| black_box(adv.requirement(black_box(&walking))))
+    });
+    // The walk, consecutive samples 10 ms apart through the advisor: every sample cold,
+    // and warm-started from the previous one (one hint along the walk).
+    let walk = walk::synthetic(2000, 0.01);
+    let wadv = walk::advisor(70.0, 1.70);
+    let mut k = 0;
+    g.bench_function("step_advisor_requirement_walk_cold", |b| {
+        b.iter(|| {
+            k = (k + 1) % walk.len();
+            black_box(wadv.requirement(black_box(&walk[k].input)))
+        });
+    });
+    let mut hint = SfpeHint::default();
+    let mut k = 0;
+    g.bench_function("step_advisor_requirement_walk_warm", |b| {
+        b.iter(|| {
+            k = (k + 1) % walk.len();
+            if k == 0 {
+                hint.clear(); // the walk restarts: a new stream
+            }
+            black_box(wadv.requirement_warm(black_box(&walk[k].input), &mut hint))
+        });
     });
     let cs = CaptureSettings::default();
     g.bench_function("capture_point", |b| {

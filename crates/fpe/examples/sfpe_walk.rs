@@ -2,7 +2,8 @@
 //! samples, and the statuses the SFPE gave.
 //!
 //! `cargo run -p poise-fpe --release --example sfpe_walk -- [inputs.csv] [cold|warm]`
-//! (no CSV: 20 000 samples of the synthetic walk, 10 ms apart). Instructions per SFPE
+//! (no CSV: 20 000 samples of the synthetic walk, 10 ms apart; `random [n]`: n seeded
+//! random CoM states). `compare`: statuses and steps against the reference formulation. Instructions per SFPE
 //! call: `valgrind --tool=callgrind` on it and read the inclusive cost of
 //! `poise_fpe::sfpe::solve` divided by its calls.
 
@@ -16,9 +17,15 @@ use alloc::collections::BTreeMap;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let csv = args.iter().skip(1).find(|a| a.ends_with(".csv"));
-    let inputs = match csv {
-        Some(p) => walk::from_csv(&std::fs::read_to_string(p).expect("read inputs")),
-        None => walk::synthetic(20_000, 0.01),
+    let random = args.iter().position(|a| a == "random");
+    let inputs = match (csv, random) {
+        (Some(p), _) => walk::from_csv(&std::fs::read_to_string(p).expect("read inputs")),
+        (None, Some(i)) => random_states(
+            args.get(i + 1)
+                .and_then(|n| n.parse().ok())
+                .unwrap_or(50_000),
+        ),
+        (None, None) => walk::synthetic(20_000, 0.01),
     };
     let warm = args.iter().any(|a| a == "warm");
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
@@ -102,6 +109,76 @@ fn compare_warm(inputs: &[walk::WalkInput]) {
     println!("  max |Δα|, |Δα_z| (same root) {dx:.2e} rad, max |Δlanding| {dl:.2e} m");
 }
 
+/// Seeded random CoM states about a pivot at the origin: offset ≤ 0.3 m in any direction
+/// at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction, |v_z| ≤ 0.1 m/s.
+fn random_states(n: usize) -> Vec<walk::WalkInput> {
+    let mut seed: u64 = 0x5eed_f00d;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
+            let z = 0.8 + 0.2 * next();
+            let vz = 0.2 * next() - 0.1;
+            walk::WalkInput {
+                input: poise_fpe::StepInput {
+                    pivot: nalgebra::Vector3::zeros(),
+                    com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), z),
+                    com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), vz),
+                    heading: 6.3 * next() - 3.15,
+                },
+                trial: 0,
+                mass: 70.0,
+                height: 1.70,
+            }
+        })
+        .collect()
+}
+
+/// Where the fall begins (the simulator holds the swing foot from its start): RK4 at
+/// 0.1 ms until θ ω > 0, re-expressed with θ ≥ 0 past the top.
+fn fall_start(f: &poise_fpe::SipFromCog) -> (poise_fpe::Sip, poise_fpe::SipState) {
+    let mut st = f.state;
+    for _ in 0..15_000 {
+        if st.omega >= 0.0 || st.theta * st.omega > 0.0 {
+            break;
+        }
+        st = poise_fpe::rk4(&f.sip, &st, 1e-4);
+    }
+    if st.theta >= 0.0 {
+        return (f.sip, st);
+    }
+    let pi = core::f64::consts::PI;
+    let sip = poise_fpe::Sip {
+        inertia: poise_fpe::inertia_in_leg_frame(&f.sip.inertia, pi),
+        ..f.sip
+    };
+    let st = poise_fpe::SipState {
+        theta_z: st.theta_z + pi,
+        theta: -st.theta,
+        gamma: st.gamma,
+        omega: -st.omega,
+    };
+    (sip, st)
+}
+
+/// The verdict an SFPE status leads to in the advisor: a step, not enough, no step
+/// needed, or the planar FPE's (EnergyShort, MomentumUnbalanced, NoConvergence,
+/// NotFalling all fall back to it).
+fn group(s: poise_fpe::SfpeStatus) -> &'static str {
+    use poise_fpe::SfpeStatus::*;
+    match s {
+        OneStep => "OneStep",
+        BeyondStepBound => "BeyondStepBound",
+        NoStepNeeded => "NoStepNeeded",
+        _ => "planar-FPE fallback",
+    }
+}
+
 /// Landing-point difference bucket (m).
 fn bucket(d: f64) -> &'static str {
     match d {
@@ -137,12 +214,46 @@ fn compare(inputs: &[walk::WalkInput]) {
         };
         let fine = || sfpe_reference(&f.sip, &f.state, &s, 1e-4).ok();
         if new.status != old.status {
-            let k = format!(
-                "status {:?} -> {:?} (0.1 ms RK4: {:?})",
-                old.status,
-                new.status,
-                fine().map(|r| r.status)
+            let (go, gn) = (group(old.status), group(new.status));
+            if go == gn {
+                *tally
+                    .entry(format!("status change within {go}"))
+                    .or_default() += 1;
+                continue;
+            }
+            let fine = fine().map(|r| group(r.status));
+            let side = if fine == Some(gn) {
+                "new"
+            } else if fine == Some(go) {
+                "old"
+            } else {
+                "neither"
+            };
+            let mut k = format!(
+                "verdict group {go} -> {gn} ({}; 0.1 ms RK4 agrees with {side})",
+                if f.state.omega < 0.0 {
+                    "approaching"
+                } else {
+                    "falling away"
+                }
             );
+            // A root the LM had missed: does the simulator (from where the fall begins) confirm it?
+            if new.status == SfpeStatus::OneStep {
+                let (sip, st) = fall_start(&f);
+                let o = simulate_step(
+                    &sip,
+                    &st,
+                    new.step.alpha,
+                    new.step.alpha_z,
+                    &SimSettings::default(),
+                );
+                let rest = o.map(|o| o.came_to_rest).unwrap_or(false);
+                k += if rest {
+                    ", simulator: comes to rest"
+                } else {
+                    ", simulator: does not"
+                };
+            }
             *tally.entry(k).or_default() += 1;
             continue;
         }
