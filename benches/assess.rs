@@ -152,7 +152,8 @@ fn support_points(samples: &[Sample], subject: &Subject) -> Vec<Vec<Vector2<f64>
 }
 
 /// The support polygon alone: hull returned by value, hull rebuilt in place, and the three
-/// signed distances the verdict needs, cycling through the treadmill trial's samples.
+/// signed distances the verdict needs (one at a time, and in one pass over the edges as
+/// the assessor asks them), cycling through the treadmill trial's samples.
 fn polygon_benches(c: &mut Criterion, samples: &[Sample], subject: &Subject) {
     let pts = support_points(samples, subject);
     let mut g = c.benchmark_group("polygon");
@@ -191,6 +192,17 @@ fn polygon_benches(c: &mut Criterion, samples: &[Sample], subject: &Subject) {
                     + p.signed_distance(&(c + Vector2::new(0.2, 0.0)))
                     + p.signed_distance(&s.feet[0].cop.xy()),
             )
+        })
+    });
+    g.bench_function("three_signed_distances_one_pass", |b| {
+        let mut i = 0usize;
+        b.iter(|| {
+            i = (i + 1) % polys.len();
+            let (p, s) = (&polys[i], &samples[i]);
+            let c = s.com.xy();
+            let [a, b, f] =
+                p.signed_distances(&[c, c + Vector2::new(0.2, 0.0), s.feet[0].cop.xy()]);
+            black_box(a + b + f)
         })
     });
     g.finish();

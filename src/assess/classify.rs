@@ -39,14 +39,11 @@ pub(super) fn finish(
     if let Some(z) = zmp {
         v.zmp = arr(z);
     }
-    // NaN when the polygon could not be formed (no vertices).
-    if let Some(z) = zmp {
-        v.zmp_margin = poly.signed_distance(&z);
-    }
-    if let Some(c) = cop {
-        v.cop_margin = poly.signed_distance(&c);
-    }
-    v.capture_margin = poly.signed_distance(&st.xcom);
+    // NaN when the polygon could not be formed (no vertices), and for an absent point
+    // (a NaN query). One pass over the polygon's edges for all three.
+    let nan = Vector2::new(f64::NAN, f64::NAN);
+    [v.zmp_margin, v.cop_margin, v.capture_margin] =
+        poly.signed_distances(&[zmp.unwrap_or(nan), cop.unwrap_or(nan), st.xcom]);
     let stance = v.phase.stance();
     if let Some(side) = stance {
         swing_landing(a, s, st, side, v);

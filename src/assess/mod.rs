@@ -111,23 +111,32 @@ impl Assessor {
     /// invalid-input verdict whose reason names the problem.
     #[must_use]
     pub fn assess(&mut self, s: &Sample) -> Verdict {
-        if !s.t.is_finite() {
-            return Verdict::invalid(s.t, Reason::NotFinite(Input::Time));
-        }
-        if let Some(prev) = self.last_t
-            && s.t <= prev
-        {
-            return Verdict::invalid(s.t, Reason::TimeNotIncreasing);
-        }
-        self.last_t = Some(s.t);
-        // Filled in place: the verdict is a few hundred bytes, not worth copying.
+        // One verdict, filled in place and returned on every path: it is a few hundred
+        // bytes, and a second value (an early return) would make the return a copy.
         let mut v = Verdict::invalid(s.t, Reason::XcomInside);
-        if let Err(reason) = self.evaluate(s, &mut v) {
-            v = Verdict::invalid(s.t, reason);
+        match self.check_time(s.t) {
+            Err(reason) => v.reason = reason,
+            Ok(()) => {
+                self.last_t = Some(s.t);
+                if let Err(reason) = self.evaluate(s, &mut v) {
+                    v = Verdict::invalid(s.t, reason);
+                }
+                v.substitutions = s.substitutions;
+                v.missing = s.missing;
+            }
         }
-        v.substitutions = s.substitutions;
-        v.missing = s.missing;
         v
+    }
+
+    /// The time must be finite and increase from sample to sample.
+    fn check_time(&self, t: f64) -> Result<(), Reason> {
+        if !t.is_finite() {
+            return Err(Reason::NotFinite(Input::Time));
+        }
+        match self.last_t {
+            Some(prev) if t <= prev => Err(Reason::TimeNotIncreasing),
+            _ => Ok(()),
+        }
     }
 
     fn evaluate(&mut self, s: &Sample, v: &mut Verdict) -> Result<(), Reason> {
@@ -138,7 +147,9 @@ impl Assessor {
         let velocity = self.velocity(s)?;
         let left = s.feet[0].cop.xy();
         let right = s.feet[1].cop.xy();
-        if (left - right).norm() < self.settings.feet_together {
+        // Squared: no root on the way to the saddle space.
+        let ft = self.settings.feet_together;
+        if (left - right).norm_squared() < ft * ft {
             return Err(Reason::FeetTogether);
         }
         let input = SaddleInput {

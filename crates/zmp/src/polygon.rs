@@ -14,9 +14,9 @@ use crate::math;
 /// A convex polygon with at most `N` vertices, stored counter-clockwise (seen from +z),
 /// no three consecutive vertices collinear. Coordinates in metres, ground plane (TS x, y).
 ///
-/// Fixed capacity, no heap. Each edge's inward unit normal is computed once at
-/// construction, so [`ConvexPolygon::signed_distance`] is dot products inside and one
-/// square root outside. Serialised as its vertices only (the edges are rebuilt on
+/// Fixed capacity, no heap. Each edge's vector and inverse squared length are computed
+/// once at construction (no square root), so [`ConvexPolygon::signed_distance`] is
+/// products and one square root. Serialised as its vertices only (the edges are rebuilt on
 /// deserialising); equal when the vertices are.
 #[derive(Clone, Serialize, Deserialize)]
 #[serde(from = "Vertices<N>", into = "Vertices<N>")]
@@ -33,10 +33,9 @@ struct Edge {
     start: Vector2<f64>,
     /// End minus start (m).
     along: Vector2<f64>,
-    /// Unit normal pointing into the polygon (left of `along`).
-    inward: Vector2<f64>,
-    /// |along|² (m², > 0).
-    len2: f64,
+    /// 1/|along|² (1/m², finite and > 0): squared distances by products, without a
+    /// square root per edge.
+    inv_len2: f64,
 }
 
 /// The serialised form of a [`ConvexPolygon`]: its vertices.
@@ -162,8 +161,9 @@ impl<const N: usize> ConvexPolygon<N> {
         }
     }
 
-    /// Edge vectors and inward unit normals of the vertices as they are (edges of zero
-    /// length left out); returns twice the signed area (shoelace, m²) on the way.
+    /// Edge vectors and their inverse squared lengths of the vertices as they are
+    /// (edges of zero length left out); returns twice the signed area (shoelace, m²)
+    /// on the way.
     fn cache_edges(&mut self) -> f64 {
         self.edges.clear();
         let v = &self.vertices;
@@ -175,15 +175,14 @@ impl<const N: usize> ConvexPolygon<N> {
             twice_area += a.x * b.y - b.x * a.y;
             let along = b - a;
             let len2 = along.norm_squared();
-            if len2 > 0.0 {
-                // One division per edge, then products.
-                let inv_len = 1.0 / math::sqrt(len2);
+            // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
+            let inv_len2 = 1.0 / len2;
+            if len2 > 0.0 && inv_len2 < f64::INFINITY {
                 // One edge per vertex at most: cannot exceed N.
                 let _ = self.edges.push(Edge {
                     start: a,
                     along,
-                    inward: Vector2::new(-along.y * inv_len, along.x * inv_len),
-                    len2,
+                    inv_len2,
                 });
             }
             a = b;
@@ -231,35 +230,61 @@ impl<const N: usize> ConvexPolygon<N> {
     ///
     /// Inside a convex polygon the nearest border point lies on the supporting line of
     /// the nearest edge, so the distance is the smallest edge-line distance
-    /// `n_in·(p − a)` (cached unit normals: no square root); outside it is the smallest
-    /// distance to an edge segment, `|d − e·clamp(d·e/|e|², 0, 1)|` with `d = p − a`,
-    /// `e = b − a`, minimised squared, one square root at the end.
+    /// `(e × d)/|e|` with `d = p − a`, `e = b − a` (all crosses ≥ 0 inside): minimised
+    /// squared, `(e × d)²/|e|²`, with the cached `1/|e|²`, one square root at the end.
+    /// Outside (some cross < 0) it is the smallest distance to an edge segment,
+    /// `|d − e·clamp(d·e/|e|², 0, 1)|`, minimised squared, one square root at the end.
     #[must_use]
     pub fn signed_distance(&self, p: &Vector2<f64>) -> f64 {
-        if !(p.x.is_finite() && p.y.is_finite()) || self.edges.is_empty() {
-            return f64::NAN;
-        }
+        let [d] = self.signed_distances(&[*p]);
+        d
+    }
+
+    /// [`ConvexPolygon::signed_distance`] of several points (m), in one pass over the
+    /// edges (each edge loaded once for all of them): the same values.
+    #[must_use]
+    #[inline]
+    pub fn signed_distances<const M: usize>(&self, points: &[Vector2<f64>; M]) -> [f64; M] {
         // Plain `<` minima (one instruction each): the values are finite for a hull
         // of finite points, and a NaN (a deserialised NaN vertex) is skipped, as
-        // `f64::min` would.
-        let mut min_line = f64::INFINITY;
+        // `f64::min` would. A non-finite point only makes numbers that are not read.
+        let mut min_cross = [f64::INFINITY; M];
+        let mut min_line2 = [f64::INFINITY; M];
         for e in self.cached_edges() {
-            let line = e.inward.dot(&(p - e.start));
-            min_line = if line < min_line { line } else { min_line };
+            for ((p, mc), ml) in points.iter().zip(&mut min_cross).zip(&mut min_line2) {
+                let d = p - e.start;
+                let cross = e.along.x * d.y - e.along.y * d.x;
+                let line2 = cross * cross * e.inv_len2;
+                *mc = if cross < *mc { cross } else { *mc };
+                *ml = if line2 < *ml { line2 } else { *ml };
+            }
         }
-        if min_line >= 0.0 {
-            return min_line;
+        let mut out = [f64::NAN; M];
+        for (((o, p), mc), ml) in out.iter_mut().zip(points).zip(min_cross).zip(min_line2) {
+            if !(p.x.is_finite() && p.y.is_finite()) || self.edges.is_empty() {
+                continue;
+            }
+            *o = if mc >= 0.0 {
+                math::sqrt(ml)
+            } else {
+                -math::sqrt(self.segment_distance2(p))
+            };
         }
+        out
+    }
+
+    /// Squared distance (m²) from `p` to the nearest edge segment.
+    fn segment_distance2(&self, p: &Vector2<f64>) -> f64 {
         let mut min_seg2 = f64::INFINITY;
         for e in self.cached_edges() {
             let d = p - e.start;
-            let t = d.dot(&e.along) / e.len2;
+            let t = d.dot(&e.along) * e.inv_len2;
             let t = if t > 0.0 { t } else { 0.0 };
             let t = if t < 1.0 { t } else { 1.0 };
             let seg2 = (d - e.along * t).norm_squared();
             min_seg2 = if seg2 < min_seg2 { seg2 } else { min_seg2 };
         }
-        -math::sqrt(min_seg2)
+        min_seg2
     }
 
     /// `true` when `p` is inside or on the border.

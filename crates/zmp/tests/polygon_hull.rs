@@ -1,8 +1,9 @@
 //! The convex hull and the signed distance against second formulations: the monotone
 //! chain (≤ 16 points) against gift wrapping (forced by padding the input past 16
 //! points with copies of one point) and against a brute-force hull (every ordered pair
-//! with all other points to its left is an edge); the cached-normal signed distance
-//! against ray casting (sign) and plain point-to-segment distances (magnitude).
+//! with all other points to its left is an edge); the signed distance (cached edges)
+//! against ray casting (sign) and plain point-to-segment distances (magnitude), one
+//! point at a time and several in one pass.
 
 use nalgebra::Vector2;
 use poise_zmp::{ConvexPolygon, ZmpError};
@@ -108,6 +109,30 @@ proptest! {
         let b = brute_force_signed_distance(poly.vertices(), &p);
         prop_assert!((d - b).abs() < 1e-12, "{d} vs {b}");
         prop_assert_eq!(poly.contains(&p), b >= 0.0 || b.abs() < 1e-12);
+    }
+
+    #[test]
+    fn several_distances_in_one_pass_match_brute_force(
+        pts in points_strategy(12),
+        q in proptest::collection::vec((-2.0..2.0f64, -2.0..2.0f64), 3),
+    ) {
+        let poly = ConvexPolygon::<16>::hull(&pts).unwrap();
+        // Two real points and an absent one (NaN), as the facade asks them.
+        let qs = [
+            Vector2::new(q[0].0, q[0].1),
+            Vector2::new(q[1].0, q[1].1),
+            Vector2::new(f64::NAN, q[2].1),
+        ];
+        let d = poly.signed_distances(&qs);
+        for (k, p) in qs.iter().take(2).enumerate() {
+            let b = brute_force_signed_distance(poly.vertices(), p);
+            prop_assert!((d[k] - b).abs() < 1e-12, "{} vs {b}", d[k]);
+            prop_assert_eq!(d[k].to_bits(), poly.signed_distance(p).to_bits());
+        }
+        prop_assert!(d[2].is_nan());
+        // No polygon: NaN for every point.
+        let none = ConvexPolygon::<16>::default().signed_distances(&qs);
+        prop_assert!(none.iter().all(|x| x.is_nan()));
     }
 
     #[test]
