@@ -1,13 +1,16 @@
 """poise (vectorised, Rust) vs plain numpy vs gaitalytics on margins of stability.
 
-1. 10^6 samples of walking (eq. 5-7 gait generator): poise.assess (full verdicts) and
-   poise.saddle_evaluate (frame, XCoM, BoS margins) vs the same XCoM, saddle frame, BoS
-   margin and Hof MoS in plain numpy (vectorised, no Python loop).
+1. 10^6 samples of walking (eq. 5-7 gait generator): poise.assess (full verdicts) on one
+   thread and on every core (chunks with exact seams: the same verdicts), quiet standing
+   (no FPE: the wheel's own overhead shows), and poise.saddle_evaluate (frame, XCoM, BoS
+   margins) vs the same XCoM, saddle frame, BoS margin and Hof MoS in plain numpy
+   (vectorised, no Python loop).
 2. One real recording (gaitalytics' treadmill_events.c3d): poise.assess_markers on the
    whole trial vs gaitalytics' SpatialFeatures (its margin of stability per cycle).
 """
 from __future__ import annotations
 
+import os
 import pathlib
 import statistics
 import sys
@@ -85,8 +88,15 @@ def main() -> int:
     h = poise.default_settings("gait")["leg_length"]
     rows = []
     subject = {"leg_length_left": h, "leg_length_right": h}
-    tb, tm, v = best(lambda: poise.assess(t, com, left, right, com_velocity=vel, subject=subject))
-    rows.append(("poise.assess walking (full verdict, FPE/SFPE)", n, tb, tm))
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    print(f"machine: {cores} cores; load average at start {os.getloadavg()[0]:.2f}")
+    walk = lambda k: poise.assess(t, com, left, right, com_velocity=vel, subject=subject, threads=k)  # noqa: E731
+    tb, tm, v = best(lambda: walk(1))
+    rows.append(("poise.assess walking, threads=1 (full verdict)", n, tb, tm))
+    tp, tpm, vp = best(lambda: walk(None))
+    rows.append((f"poise.assess walking, threads={cores} (all cores)", n, tp, tpm))
+    same = all(np.array_equal(v[k], vp[k], equal_nan=v[k].dtype.kind == "f") for k in v)
+    print(f"check: walking verdicts on {cores} threads equal the serial run's: {same}")
     fpe = {"walking": fpe_calls(v)}
     # The same walk with the generator's stance as contacts (counted, not timed): the
     # Assessor then knows the step under way (eq. 7), but the generator's swing foot is
@@ -98,8 +108,10 @@ def main() -> int:
     fpe["walking, stance as contacts"] = fpe_calls(vc)
     stand = np.tile([0.0, 0.0, 0.95], (n, 1))
     sl, sr = np.tile([0.0, 0.1, 0.0], (n, 1)), np.tile([0.0, -0.1, 0.0], (n, 1))
-    tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=np.zeros_like(stand)))
-    rows.append(("poise.assess quiet standing (stable, no step)", n, tq, tqm))
+    zero = np.zeros_like(stand)
+    for k, label in ((1, "threads=1"), (None, f"threads={cores}")):
+        tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=zero, threads=k))
+        rows.append((f"poise.assess quiet standing, {label} (no FPE)", n, tq, tqm))
     ts, tsm, s = best(lambda: poise.saddle_evaluate(left[:, :2], right[:, :2], h, h, com, vel, 70.0))
     rows.append(("poise.saddle_evaluate (frame, U, XCoM, margins)", n, ts, tsm))
     tn, tnm, (xc, marg, ml, mr) = best(lambda: numpy_margins(left[:, :2], right[:, :2], h, com, vel))
@@ -138,6 +150,8 @@ def main() -> int:
         for name, k, b, m in rec_rows:
             print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {1e6 * b / k:10.3f} {b / base:8.2f}")
     print("ratio = time / first row of its group (poise); > 1 means slower than poise")
+    print(f"walking serial / parallel: {tb / tp:.2f}x on {cores} cores;"
+          f" load average at end {os.getloadavg()[0]:.2f}")
     return 0
 
 

@@ -39,6 +39,71 @@ pub(crate) fn rows<const K: usize>(what: &str, obj: &Bound<'_, PyAny>) -> Result
     Ok(out)
 }
 
+/// Numbers read in place: the caller's float64 buffer when it is C-contiguous (no copy;
+/// the readonly borrow keeps Rust from writing it while the GIL is released), else a
+/// converted copy.
+pub(crate) enum Flat<'py> {
+    /// The caller's own buffer.
+    Borrowed(PyArrayLikeDyn<'py, f64, AllowTypeChange>),
+    /// A copy (strided or converted input, or a scalar repeated).
+    Owned(Vec<f64>),
+}
+
+impl Flat<'_> {
+    /// The numbers, row-major.
+    pub(crate) fn slice(&self) -> &[f64] {
+        match self {
+            Self::Borrowed(a) => a.as_slice().unwrap_or(&[]),
+            Self::Owned(v) => v,
+        }
+    }
+}
+
+fn flat_of(arr: PyArrayLikeDyn<'_, f64, AllowTypeChange>) -> Flat<'_> {
+    if arr.as_slice().is_ok() {
+        Flat::Borrowed(arr)
+    } else {
+        Flat::Owned(flat(&arr))
+    }
+}
+
+/// Like [`rows`], without the copy: `(N, K)` float64 in place, with N.
+pub(crate) fn rows_in<'py, const K: usize>(
+    what: &str,
+    obj: &Bound<'py, PyAny>,
+) -> Result<(usize, Flat<'py>)> {
+    let arr = as_f64(what, obj)?;
+    match *arr.shape() {
+        [n, k] if k == K => Ok((n, flat_of(arr))),
+        _ => Err(shape_error::<K>(what, arr.shape())),
+    }
+}
+
+/// Like [`column`], without the copy: `(n,)` float64 in place, or a scalar repeated.
+pub(crate) fn column_in<'py>(what: &str, obj: &Bound<'py, PyAny>, n: usize) -> Result<Flat<'py>> {
+    if let Ok(x) = obj.extract::<f64>() {
+        return Ok(Flat::Owned(vec![x; n]));
+    }
+    let arr = as_f64(what, obj)?;
+    match *arr.shape() {
+        [m] if m == n => Ok(flat_of(arr)),
+        [m] => Err(Error::input(
+            what,
+            format!("expected {n} values (one per sample), got {m}"),
+        )),
+        _ => Err(Error::input(
+            what,
+            format!("expected a 1-D array, got shape {}", fmt_shape(arr.shape())),
+        )),
+    }
+}
+
+/// Row `i` of `K` numbers of row-major `flat` (None past the end).
+pub(crate) fn row<const K: usize>(flat: &[f64], i: usize) -> Option<[f64; K]> {
+    let r = flat.get(K * i..K * i + K)?;
+    Some(core::array::from_fn(|j| r[j]))
+}
+
 /// Reads a 1-D float64 array of any length.
 pub(crate) fn vector(what: &str, obj: &Bound<'_, PyAny>) -> Result<Vec<f64>> {
     let arr = as_f64(what, obj)?;

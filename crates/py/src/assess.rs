@@ -9,7 +9,8 @@ use poise::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{Col, Table, column, rows, same_length};
+use crate::arrays::{Col, Flat, Table, column, column_in, row, rows_in, same_length};
+use crate::chunked::{self, Plan};
 use crate::error::{Error, Result};
 use crate::settings::merged;
 use crate::verdicts::VerdictColumns;
@@ -46,21 +47,6 @@ fn contacts(what: &str, obj: Option<&Bound<'_, PyAny>>, n: usize) -> Result<Vec<
         .collect()
 }
 
-fn optional_rows<const K: usize>(
-    what: &str,
-    obj: Option<&Bound<'_, PyAny>>,
-    n: usize,
-) -> Result<Option<Vec<[f64; K]>>> {
-    match obj.filter(|o| !o.is_none()) {
-        None => Ok(None),
-        Some(o) => {
-            let r = rows::<K>(what, o)?;
-            same_length(n, &[(what, r.len())])?;
-            Ok(Some(r))
-        }
-    }
-}
-
 /// The subject: the default, `Subject.from_height` when only mass/height are given, the
 /// rest laid over by serde.
 pub(crate) fn subject(obj: Option<&Bound<'_, PyAny>>) -> Result<Subject> {
@@ -95,10 +81,62 @@ fn assessor(
     Assessor::new(s, subject(subject_obj)?).map_err(|e| Error::settings("settings", e))
 }
 
-/// The Assessor over N samples given as arrays (one verdict per row, in order).
+/// `(N, K)` rows in place, if given; N must be `n`.
+fn optional_in<'py, const K: usize>(
+    what: &str,
+    obj: Option<&Bound<'py, PyAny>>,
+    n: usize,
+) -> Result<Option<Flat<'py>>> {
+    match obj.filter(|o| !o.is_none()) {
+        None => Ok(None),
+        Some(o) => {
+            let (m, f) = rows_in::<K>(what, o)?;
+            same_length(n, &[(what, m)])?;
+            Ok(Some(f))
+        }
+    }
+}
+
+/// The samples' arrays, checked, read in place with the GIL released (row-major
+/// float64: t (N,), the rest (N, 3) or (N, 2)).
+struct Inputs<'a> {
+    t: &'a [f64],
+    com: &'a [f64],
+    left: &'a [f64],
+    right: &'a [f64],
+    velocity: Option<&'a [f64]>,
+    acceleration: Option<&'a [f64]>,
+    cop: Option<&'a [f64]>,
+    left_contact: Vec<Contact>,
+    right_contact: Vec<Contact>,
+}
+
+impl Inputs<'_> {
+    /// Sample `i` (`i < n`, else a NaN sample the assessor refuses).
+    fn sample(&self, i: usize) -> Sample {
+        let get = |v: &[f64]| v3(row::<3>(v, i).unwrap_or([f64::NAN; 3]));
+        let contact = |c: &[Contact]| c.get(i).copied().unwrap_or(Contact::Unknown);
+        let feet = [
+            FootSample::from_cop(get(self.left), contact(&self.left_contact)),
+            FootSample::from_cop(get(self.right), contact(&self.right_contact)),
+        ];
+        let t = self.t.get(i).copied().unwrap_or(f64::NAN);
+        let mut s = Sample::new(t, get(self.com), self.velocity.map(get), feet);
+        s.com_acceleration = self.acceleration.map(get);
+        s.cop = self
+            .cop
+            .and_then(|p| row::<2>(p, i))
+            .map(|[x, y]| Vector2::new(x, y));
+        s
+    }
+}
+
+/// The Assessor over N samples given as arrays (one verdict per row, in order), on
+/// `threads` threads in chunks whose seams are exact (see [`crate::chunked`]).
 #[pyfunction]
 #[pyo3(signature = (t, com, left_cop, right_cop, *, com_velocity=None, com_acceleration=None,
-    left_contact=None, right_contact=None, cop=None, subject=None, settings=None))]
+    left_contact=None, right_contact=None, cop=None, subject=None, settings=None, threads=None,
+    min_chunk=Plan::MIN_CHUNK, warmup=Plan::WARMUP))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assess<'py>(
     py: Python<'py>,
@@ -113,34 +151,35 @@ pub(crate) fn assess<'py>(
     cop: Option<&Bound<'py, PyAny>>,
     subject: Option<&Bound<'py, PyAny>>,
     settings: Option<&Bound<'py, PyAny>>,
+    threads: Option<usize>,
+    min_chunk: usize,
+    warmup: usize,
 ) -> Result<Bound<'py, PyDict>> {
-    let mut a = assessor(subject, settings)?;
-    let c = rows::<3>("com", com)?;
-    let n = c.len();
-    let ts = column("t", t, n)?;
-    let l = rows::<3>("left_cop", left_cop)?;
-    let r = rows::<3>("right_cop", right_cop)?;
-    same_length(n, &[("left_cop", l.len()), ("right_cop", r.len())])?;
-    let v = optional_rows::<3>("com_velocity", com_velocity, n)?;
-    let acc = optional_rows::<3>("com_acceleration", com_acceleration, n)?;
-    let cp = optional_rows::<2>("cop", cop, n)?;
-    let lc = contacts("left_contact", left_contact, n)?;
-    let rc = contacts("right_contact", right_contact, n)?;
-    let cols = py.detach(|| {
-        let mut out = VerdictColumns::with_capacity(n);
-        for i in 0..n {
-            let feet = [
-                FootSample::from_cop(v3(l[i]), lc[i]),
-                FootSample::from_cop(v3(r[i]), rc[i]),
-            ];
-            let mut s = Sample::new(ts[i], v3(c[i]), v.as_ref().map(|v| v3(v[i])), feet);
-            s.com_acceleration = acc.as_ref().map(|a| v3(a[i]));
-            s.cop = cp.as_ref().map(|p| Vector2::new(p[i][0], p[i][1]));
-            out.push(&a.assess(&s));
-        }
-        out
-    });
-    cols.into_dict(py)
+    let plan = Plan::new(threads, min_chunk, warmup)?;
+    let a = assessor(subject, settings)?;
+    let (n, c) = rows_in::<3>("com", com)?;
+    let ts = column_in("t", t, n)?;
+    let (nl, l) = rows_in::<3>("left_cop", left_cop)?;
+    let (nr, r) = rows_in::<3>("right_cop", right_cop)?;
+    same_length(n, &[("left_cop", nl), ("right_cop", nr)])?;
+    let v = optional_in::<3>("com_velocity", com_velocity, n)?;
+    let acc = optional_in::<3>("com_acceleration", com_acceleration, n)?;
+    let cp = optional_in::<2>("cop", cop, n)?;
+    let inputs = Inputs {
+        t: ts.slice(),
+        com: c.slice(),
+        left: l.slice(),
+        right: r.slice(),
+        velocity: v.as_ref().map(Flat::slice),
+        acceleration: acc.as_ref().map(Flat::slice),
+        cop: cp.as_ref().map(Flat::slice),
+        left_contact: contacts("left_contact", left_contact, n)?,
+        right_contact: contacts("right_contact", right_contact, n)?,
+    };
+    let (cols, seams) = py.detach(|| chunked::run(&a, n, |i| inputs.sample(i), plan));
+    let d = cols.into_dict(py)?;
+    seams.put(&d)?;
+    Ok(d)
 }
 
 /// A marker preset by name, with the names the CLI's `--markers` accepts.

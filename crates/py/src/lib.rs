@@ -13,6 +13,7 @@
 mod arrays;
 mod assess;
 mod batch;
+mod chunked;
 mod error;
 mod fpe;
 mod ik;

@@ -60,9 +60,13 @@ Result = Dict[str, np.ndarray]
 
 
 def _decode(codes: np.ndarray, names) -> np.ndarray:
+    """Names of codes; "?" for a code outside the list (the engine's -1: unknown)."""
     table = np.asarray(list(names) + ["?"], dtype=object)
-    idx = np.where((codes >= 0) & (codes < len(names)), codes, len(names))
-    return table[idx.astype(np.intp)]
+    codes = np.asarray(codes)
+    if codes.size and (codes.min() < -1 or codes.max() >= len(names)):
+        codes = np.where((codes >= 0) & (codes < len(names)), codes, len(names))
+    # -1 indexes the trailing "?"; numpy indexes with int8 codes directly (no cast).
+    return table[codes]
 
 
 def _verdicts(raw: Dict[str, Any]) -> Result:
@@ -102,6 +106,7 @@ def assess(
     cop=None,
     subject: Optional[Mapping[str, float]] = None,
     settings: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
 ) -> Result:
     """Assess N samples in order with one Assessor (verdict per row).
 
@@ -111,17 +116,23 @@ def assess(
     3 heel, 4 toe; ``cop`` (N, 2) m measured CoP. ``subject``: mass (kg), height (m),
     leg_length_left/right (m), ... ; ``settings``: see ``default_settings("assessor")``.
 
+    ``threads``: worker threads (None: every core, 1: serial). Long recordings
+    (≥ 40 000 samples) are split into chunks, each warmed up on the 2048 samples before
+    it; a chunk whose warmed-up state differs from the true one at its start is re-run,
+    so the verdicts are the serial run's, bit for bit, whatever ``threads`` is.
+
     Returns the verdict columns (see :data:`VERDICT_FIELDS`); bad samples are verdicts of
     class ``invalid_input`` with the reason, never exceptions.
     """
-    return _verdicts(
-        _poise.assess(
-            t, com, left_cop, right_cop,
-            com_velocity=com_velocity, com_acceleration=com_acceleration,
-            left_contact=_contact(left_contact), right_contact=_contact(right_contact),
-            cop=cop, subject=_plain(subject), settings=_plain(settings),
-        )
+    raw = _poise.assess(
+        t, com, left_cop, right_cop,
+        com_velocity=com_velocity, com_acceleration=com_acceleration,
+        left_contact=_contact(left_contact), right_contact=_contact(right_contact),
+        cop=cop, subject=_plain(subject), settings=_plain(settings), threads=threads,
     )
+    raw.pop("_bounds", None)
+    raw.pop("_rerun", None)
+    return _verdicts(raw)
 
 
 def assess_markers(

@@ -62,8 +62,15 @@ def assess(
     com_velocity: Optional[ArrayLike] = ..., com_acceleration: Optional[ArrayLike] = ...,
     left_contact: Optional[ArrayLike] = ..., right_contact: Optional[ArrayLike] = ...,
     cop: Optional[ArrayLike] = ..., subject: Optional[Mapping[str, Any]] = ...,
-    settings: Optional[Mapping[str, Any]] = ...,
-) -> Columns: ...
+    settings: Optional[Mapping[str, Any]] = ..., threads: Optional[int] = ...,
+    min_chunk: int = ..., warmup: int = ...,
+) -> Columns:
+    """The Assessor over N samples: verdict columns (N,) / (N, 2), codes + reason_names.
+    threads: worker threads (None: every core, 1: serial); runs of >= 2 * min_chunk
+    samples (default 20000) are chunked, each chunk warmed up over `warmup` samples
+    (default 2048) and re-run from the true state when the seam check fails, so the
+    verdicts equal the serial run's. Also returns _bounds (chunk boundaries) and _rerun
+    (bool per seam: chunk re-run)."""
 
 def assess_markers(
     labels: List[str], markers: ArrayLike, rate: float, *, t0: float = ...,
