@@ -75,7 +75,9 @@ pub enum SfpeStatus {
     /// least-squares minimum of eq. 27–28 with r ≠ 0, i.e. no single step found. Seen
     /// for COG states moving tangentially around the pivot (orbiting, large k^γ); a
     /// second and third start (α_z = ±α_z,max/2) found nothing more in 2000 random
-    /// states, and the simulator confirms the best step fails in each.
+    /// states, and the simulator confirms the best step fails in each. (The Newton–Broyden
+    /// path in front of the LM finds roots the LM alone misses for some COGs approaching
+    /// the pivot — 1.4k of 50k random states, each confirmed by the simulator.)
     NoConvergence,
     /// The COG still moves towards the pivot (ω < 0) after 1.5 s of flight, or the
     /// pendulum spins upright without tilting: evaluate later.
