@@ -34,7 +34,8 @@ pub const DEFAULT_SCENE_RATE: f64 = 30.0;
 /// How the verdict MCAP is written.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OutputSettings {
-    /// Chunk compression. Default LZ4 (fast; zstd is smaller and slower).
+    /// Chunk compression. Default LZ4 (~220 MB per 10⁶ CDR verdicts with the 30 Hz
+    /// scene; zstd ~115 MB and slower; none ~530 MB and faster).
     pub compression: Compression,
     /// Compression level, 0 for the library's default (LZ4 ignores it below 3).
     pub compression_level: u32,
