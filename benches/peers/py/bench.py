@@ -25,13 +25,21 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 DATA = ROOT.parent / "shared" / "data"
 
 
-def best(f, repeat=3):
-    ts = []
+CPU = {}  # scenario -> CPU seconds (all threads) of its fastest run
+
+
+def best(f, repeat=3, name=None):
+    """Fastest and median wall time of `repeat` runs, and the last result; the fastest
+    run's CPU time (every thread of the process) goes to CPU[name]."""
+    ts, cpu = [], []
     out = None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         out = f()
         ts.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    if name:
+        CPU[name] = cpu[ts.index(min(ts))]
     return min(ts), statistics.median(ts), out
 
 
@@ -91,10 +99,11 @@ def main() -> int:
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     print(f"machine: {cores} cores; load average at start {os.getloadavg()[0]:.2f}")
     walk = lambda k: poise.assess(t, com, left, right, com_velocity=vel, subject=subject, threads=k)  # noqa: E731
-    tb, tm, v = best(lambda: walk(1))
-    rows.append(("poise.assess walking, threads=1 (full verdict)", n, tb, tm))
-    tp, tpm, vp = best(lambda: walk(None))
-    rows.append((f"poise.assess walking, threads={cores} (all cores)", n, tp, tpm))
+    serial, parallel = "poise.assess walking, threads=1 (full verdict)", f"poise.assess walking, threads={cores} (all cores)"
+    tb, tm, v = best(lambda: walk(1), name=serial)
+    rows.append((serial, n, tb, tm))
+    tpar, tparm, vp = best(lambda: walk(None), name=parallel)
+    rows.append((parallel, n, tpar, tparm))
     same = all(np.array_equal(v[k], vp[k], equal_nan=v[k].dtype.kind == "f") for k in v)
     print(f"check: walking verdicts on {cores} threads equal the serial run's: {same}")
     fpe = {"walking": fpe_calls(v)}
@@ -110,8 +119,9 @@ def main() -> int:
     sl, sr = np.tile([0.0, 0.1, 0.0], (n, 1)), np.tile([0.0, -0.1, 0.0], (n, 1))
     zero = np.zeros_like(stand)
     for k, label in ((1, "threads=1"), (None, f"threads={cores}")):
-        tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=zero, threads=k))
-        rows.append((f"poise.assess quiet standing, {label} (no FPE)", n, tq, tqm))
+        name = f"poise.assess quiet standing, {label} (no FPE)"
+        tq, tqm, _ = best(lambda: poise.assess(t, stand, sl, sr, com_velocity=zero, threads=k), name=name)
+        rows.append((name, n, tq, tqm))
     ts, tsm, s = best(lambda: poise.saddle_evaluate(left[:, :2], right[:, :2], h, h, com, vel, 70.0))
     rows.append(("poise.saddle_evaluate (frame, U, XCoM, margins)", n, ts, tsm))
     tn, tnm, (xc, marg, ml, mr) = best(lambda: numpy_margins(left[:, :2], right[:, :2], h, com, vel))
@@ -141,16 +151,18 @@ def main() -> int:
         print(f"SKIPPED: {trial} not found")
 
     print()
-    print(f"{'scenario':52s} {'samples':>9s} {'best s':>9s} {'median s':>9s} {'µs/sample':>10s} {'ratio':>8s}")
-    base = rows[0][2]
-    for name, k, b, m in rows:
-        print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {1e6 * b / k:10.3f} {b / base:8.2f}")
-    if rec_rows:
-        base = rec_rows[0][2]
-        for name, k, b, m in rec_rows:
-            print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {1e6 * b / k:10.3f} {b / base:8.2f}")
-    print("ratio = time / first row of its group (poise); > 1 means slower than poise")
-    print(f"walking serial / parallel: {tb / tp:.2f}x on {cores} cores;"
+    print(f"{'scenario':52s} {'samples':>9s} {'best s':>9s} {'median s':>9s} {'CPU s':>7s} {'µs/sample':>10s} {'ratio':>8s}")
+    for group in (rows, rec_rows):
+        base = group[0][2] if group else 1.0
+        for name, k, b, m in group:
+            cpu = f"{CPU[name]:7.3f}" if name in CPU else f"{'':7s}"
+            print(f"{name:52s} {k:9d} {b:9.3f} {m:9.3f} {cpu} {1e6 * b / k:10.3f} {b / base:8.2f}")
+    print("ratio = time / first row of its group (poise); > 1 means slower than poise;"
+          " CPU s = CPU time of every thread in the fastest run")
+    # On a shared machine the parallel wall time says how much core the others left;
+    # CPU / threads is what the same work takes on idle cores.
+    print(f"walking serial / parallel (wall): {tb / tpar:.2f}x on {cores} cores; parallel CPU / serial CPU"
+          f" {CPU[parallel] / CPU[serial]:.3f}; on {cores} idle cores ~{CPU[parallel] / cores:.2f} s;"
           f" load average at end {os.getloadavg()[0]:.2f}")
     return 0
 

@@ -13,7 +13,6 @@ use crate::arrays::{Col, Flat, Table, column, column_in, row, rows_in, same_leng
 use crate::chunked::{self, Plan};
 use crate::error::{Error, Result};
 use crate::settings::merged;
-use crate::verdicts::VerdictColumns;
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
@@ -218,7 +217,8 @@ fn role(name: &str) -> Option<Role> {
 /// Marker frames → front end (CoM, CoPs, contacts, events) → Assessor, whole recording.
 #[pyfunction]
 #[pyo3(signature = (labels, markers, rate, *, t0=0.0, plates=None, subject=None, preset="any",
-    mapping=None, settings=None, front_end=None))]
+    mapping=None, settings=None, front_end=None, threads=None, min_chunk=Plan::MIN_CHUNK,
+    warmup=Plan::WARMUP))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assess_markers<'py>(
     py: Python<'py>,
@@ -232,7 +232,11 @@ pub(crate) fn assess_markers<'py>(
     mapping: Option<&Bound<'py, PyDict>>,
     settings: Option<&Bound<'py, PyAny>>,
     front_end: Option<&Bound<'py, PyAny>>,
+    threads: Option<usize>,
+    min_chunk: usize,
+    warmup: usize,
 ) -> Result<Bound<'py, PyDict>> {
+    let plan = Plan::new(threads, min_chunk, warmup)?;
     let (frames, m, data) = crate::arrays::cube("markers", markers, 3)?;
     if m != labels.len() {
         return Err(Error::input(
@@ -268,7 +272,7 @@ pub(crate) fn assess_markers<'py>(
     let fe: FrontEndSettings = merged("front_end", front_end)?;
     let mut front =
         MarkerFrontEnd::new(fe, map, rate).map_err(|e| Error::settings("front_end", e))?;
-    let mut a = assessor(subject, settings)?;
+    let a = assessor(subject, settings)?;
     let pl = match plates.filter(|o| !o.is_none()) {
         None => None,
         Some(o) => {
@@ -285,7 +289,9 @@ pub(crate) fn assess_markers<'py>(
         }
     };
     let out = py.detach(move || {
-        let mut cols = VerdictColumns::with_capacity(frames);
+        // The front end (filters, event detectors) runs serially; its samples are then
+        // assessed in chunks like `assess` (serial below 2 * min_chunk samples).
+        let mut samples = Vec::with_capacity(frames);
         let mut ev = Events::default();
         let mut frame = vec![[0.0; 3]; m];
         for f in 0..frames {
@@ -305,18 +311,26 @@ pub(crate) fn assess_markers<'py>(
             }
             let o = front.push(t0 + f as f64 / rate, &frame, &ps);
             ev.take(&o);
-            if let Some(s) = o.sample {
-                cols.push(&a.assess(&s));
-            }
+            samples.extend(o.sample);
         }
         while let Some(s) = front.finish() {
-            cols.push(&a.assess(&s));
+            samples.push(s);
         }
-        (cols, ev)
+        let foot = FootSample::from_cop(Vector3::zeros(), Contact::Unknown);
+        let nan = Sample::new(f64::NAN, Vector3::zeros(), None, [foot; 2]);
+        let (cols, seams) = chunked::run(
+            &a,
+            samples.len(),
+            |i| samples.get(i).copied().unwrap_or(nan),
+            plan,
+        );
+        (cols, seams, ev)
     });
-    let (cols, ev) = out;
+    let (cols, seams, ev) = out;
     let d = PyDict::new(py);
-    d.set_item("verdicts", cols.into_dict(py)?)?;
+    let verdicts = cols.into_dict(py)?;
+    seams.put(&verdicts)?;
+    d.set_item("verdicts", verdicts)?;
     let (events, steps) = ev.into_dicts(py)?;
     d.set_item("events", events)?;
     d.set_item("steps", steps)?;

@@ -65,7 +65,7 @@ impl ReasonCodes {
     }
 }
 
-/// The verdict columns, filled one verdict at a time ([`VerdictColumns::push`]) or, sized
+/// The verdict columns, filled one verdict at a time ([`VerdictColumns::push_noted`]) or, sized
 /// up front, in disjoint row ranges at once ([`VerdictColumns::parts`]).
 pub(crate) struct VerdictColumns {
     t: Vec<f64>,
@@ -175,11 +175,6 @@ impl VerdictColumns {
             substitutions: vec![0; n],
             missing: vec![0; n],
         }
-    }
-
-    /// Appends one verdict.
-    pub(crate) fn push(&mut self, v: &Verdict) {
-        self.push_noted(v, None);
     }
 
     /// Appends one verdict whose reason the CLI replaces by `note` (an undecodable

@@ -126,3 +126,18 @@ def test_threads_argument():
     raw = _poise.assess(t, com, left, right, threads=8)
     assert list(raw["_bounds"]) == [0, 1000]
     assert_identical(raw, _poise.assess(t, com, left, right, threads=1))
+
+
+def test_assess_markers_in_chunks_equals_serial(trial):
+    rec = poise.import_c3d(trial)
+    args = (rec["labels"], rec["markers"], rec["rate"])
+    kw = dict(t0=rec["t"][0], subject={"mass": rec["subject"]["mass"], "height": rec["subject"]["height"]})
+    serial = _poise.assess_markers(*args, threads=1, **kw)
+    # Small chunks and a short warm-up so the seams are real ones on this short trial.
+    par = _poise.assess_markers(*args, threads=2, min_chunk=15, warmup=10, **kw)
+    assert len(par["verdicts"]["_bounds"]) == 9  # 8 chunks: min(samples // 15, 2 * 4)
+    assert_identical(serial["verdicts"], par["verdicts"])
+    for k in ("events", "steps"):
+        assert_identical(serial[k], par[k])
+    public = poise.assess_markers(*args, threads=2, **kw)
+    assert "_bounds" not in public["verdicts"]

@@ -147,6 +147,7 @@ def assess_markers(
     mapping: Optional[Mapping[str, str]] = None,
     settings: Optional[Mapping[str, Any]] = None,
     front_end: Optional[Mapping[str, Any]] = None,
+    threads: Optional[int] = None,
 ) -> Dict[str, Result]:
     """Assess a whole marker recording: CoM (eq. B.1), CoPs (eq. B.2), contacts and gait
     events from the markers, then one verdict per frame.
@@ -155,6 +156,8 @@ def assess_markers(
     marker is missing; ``rate`` Hz; ``t0`` s of frame 0; ``plates`` (F, P, 5): fx, fy, fz (N),
     CoP x, y (m). ``preset``: marker naming (any, plugingait, isb, hbm2, opensim,
     fullbody2009); ``mapping``: role name → label overrides (e.g. ``{"left heel": "LCAL"}``).
+    ``threads``: as in :func:`assess` (the front end runs serially, the Assessor in
+    chunks with exact seams on recordings of ≥ 40 000 frames).
 
     Returns ``{"verdicts": ..., "events": ..., "steps": ...}``, each a dict of arrays.
     Raises :class:`MissingMarkerError` if a required marker role has no marker.
@@ -162,8 +165,10 @@ def assess_markers(
     raw = _poise.assess_markers(
         [str(x) for x in labels], markers, float(rate), t0=float(t0), plates=plates,
         subject=_plain(subject), preset=preset, mapping=dict(mapping) if mapping else None,
-        settings=_plain(settings), front_end=_plain(front_end),
+        settings=_plain(settings), front_end=_plain(front_end), threads=threads,
     )
+    for k in ("_bounds", "_rerun"):
+        raw["verdicts"].pop(k, None)
     return {
         "verdicts": _verdicts(raw["verdicts"]),
         "events": _events(raw["events"]),

@@ -77,7 +77,10 @@ def assess_markers(
     plates: Optional[ArrayLike] = ..., subject: Optional[Mapping[str, Any]] = ...,
     preset: str = ..., mapping: Optional[Mapping[str, str]] = ...,
     settings: Optional[Mapping[str, Any]] = ..., front_end: Optional[Mapping[str, Any]] = ...,
-) -> Dict[str, Columns]: ...
+    threads: Optional[int] = ..., min_chunk: int = ..., warmup: int = ...,
+) -> Dict[str, Columns]:
+    """Marker frames -> front end (serial) -> Assessor (chunked as in assess):
+    {"verdicts", "events", "steps"}; verdicts also carry _bounds and _rerun."""
 
 def import_c3d(path: str) -> Dict[str, Any]: ...
 def read_mcap(path: str) -> Dict[str, Any]: ...
