@@ -54,9 +54,38 @@ fn main() {
         *counts.entry(k).or_default() += 1;
     }
     println!("{} inputs: {counts:?}", inputs.len());
+    if args.iter().any(|a| a == "dump") {
+        dump(&inputs);
+    }
     if args.iter().any(|a| a == "compare") {
         compare(&inputs);
         compare_warm(&inputs);
+    }
+}
+
+/// One line per input of the cold SFPE: status, α, α_z, landing (m), full precision —
+/// for diffing two builds (`dump > a.txt`, change, `dump > b.txt`).
+fn dump(inputs: &[walk::WalkInput]) {
+    use poise_fpe::*;
+    for (n, w) in inputs.iter().enumerate() {
+        let adv = walk::advisor(w.mass, w.height);
+        let rel = w.input.com - w.input.pivot;
+        let (v, h, g) = (w.input.com_velocity, w.input.heading, STANDARD_GRAVITY);
+        let Ok(f) = sip_from_cog(&adv.body, &rel, &v, h, g, true) else {
+            continue;
+        };
+        let mut s = adv.settings.sfpe;
+        s.max_step_length = adv.settings.capture.max_step_length;
+        match sfpe(&f.sip, &f.state, &s) {
+            Ok(r) => println!(
+                "{n} {:?} {:e} {:e} {:e} {:e} {}",
+                r.status,
+                r.step.alpha, r.step.alpha_z, r.step.landing.x,
+                r.step.landing.y,
+                r.iterations
+            ),
+            Err(e) => println!("{n} Err {e}"),
+        }
     }
 }
 

@@ -76,8 +76,24 @@ pub struct LmOutcome<const N: usize> {
 
 /// Solves r(x) = 0 for x in the box [lo, hi] from `x0`.
 pub fn solve<const N: usize, F>(
+    residual: F,
+    x0: SVector<f64, N>,
+    lo: SVector<f64, N>,
+    hi: SVector<f64, N>,
+    s: &LmSettings,
+) -> LmOutcome<N>
+where
+    F: FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+{
+    solve_from(residual, x0, None, lo, hi, s)
+}
+
+/// [`solve`] where the caller may already know r(x0) (`r0`, valid only when `x0` is
+/// inside the box): the same iterates, one residual fewer.
+pub(crate) fn solve_from<const N: usize, F>(
     mut residual: F,
     x0: SVector<f64, N>,
+    r0: Option<SVector<f64, N>>,
     lo: SVector<f64, N>,
     hi: SVector<f64, N>,
     s: &LmSettings,
@@ -88,7 +104,10 @@ where
     let clamp = |x: SVector<f64, N>| x.zip_zip_map(&lo, &hi, |v, l, h| v.max(l).min(h));
     let finite = |r: &SVector<f64, N>| r.iter().all(|v| v.is_finite());
     let mut x = clamp(x0);
-    let mut r = residual(&x);
+    let mut r = match r0 {
+        Some(r0) if x == x0 => r0,
+        _ => residual(&x),
+    };
     let mut out = LmOutcome {
         x,
         r,

@@ -237,14 +237,15 @@ fn solve_falling(
     // that does not converge inside the box, the bounded LM from the Illinois estimate
     // decides (and names the status), as before.
     let mut a0 = 0.5 * (a_lo + a_hi);
+    let mut r_a0 = None; // r(a0, 0) when already evaluated: the LM's first residual
     if root.is_none() {
         let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0));
         let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
         if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
         } else if r_lo.x <= 0.0 {
-            a0 = a_lo;
+            (a0, r_a0) = (a_lo, Some(r_lo));
         } else if r_hi.x >= 0.0 {
-            a0 = a_hi;
+            (a0, r_a0) = (a_hi, Some(r_hi));
         } else {
             let b = bracket::illinois(r1, (a_lo, r_lo), (a_hi, r_hi), 6);
             a0 = b.estimate;
@@ -274,7 +275,7 @@ fn solve_falling(
         }
         return Ok(r);
     }
-    let out = lm::solve(res, Vector2::new(a0, 0.0), lo, hi, &settings.lm);
+    let out = lm::solve_from(res, Vector2::new(a0, 0.0), r_a0, lo, hi, &settings.lm);
     result.iterations = out.iterations;
     result.status = match out.status {
         LmStatus::Converged => SfpeStatus::OneStep,
