@@ -80,7 +80,9 @@ fn dump(inputs: &[walk::WalkInput]) {
             Ok(r) => println!(
                 "{n} {:?} {:e} {:e} {:e} {:e} {}",
                 r.status,
-                r.step.alpha, r.step.alpha_z, r.step.landing.x,
+                r.step.alpha,
+                r.step.alpha_z,
+                r.step.landing.x,
                 r.step.landing.y,
                 r.iterations
             ),
