@@ -121,8 +121,10 @@ def assess(
     it; a chunk whose warmed-up state differs from the true one at its start is re-run,
     so the verdicts are the serial run's, bit for bit, whatever ``threads`` is.
 
-    Returns the verdict columns (see :data:`VERDICT_FIELDS`); bad samples are verdicts of
-    class ``invalid_input`` with the reason, never exceptions.
+    Returns the verdict columns, one row per sample (the engine's Verdict fields: t,
+    class, reason, phase, saddle_point, xcom, margins, step_target, ...; NaN where not
+    computed); bad samples are verdicts of class ``invalid_input`` with the reason, never
+    exceptions.
     """
     raw = _poise.assess(
         t, com, left_cop, right_cop,
