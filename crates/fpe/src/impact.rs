@@ -78,11 +78,21 @@ pub fn leg_angles(r: &Vector3<f64>, theta_z_ref: f64) -> (f64, f64) {
 /// COG) or any number is not finite.
 #[must_use]
 pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Impact> {
+    impact_sc(sip, pre, sin_cos(pre.theta), alpha, alpha_z)
+}
+
+/// [`impact()`] given (sin θ, cos θ) of `pre.theta`, for callers that have them.
+pub(crate) fn impact_sc(
+    sip: &Sip,
+    pre: &SipState,
+    (st, ct): (f64, f64),
+    alpha: f64,
+    alpha_z: f64,
+) -> Option<Impact> {
     let m = sip.mass;
     let l = sip.length;
     // Each angle's sine and cosine once: F = R_z(θ_z) R_y(θ), the COG L F ẑ, the foot
     // B = COG − L F d(α, α_z) (the same placement as [`Sip::swing_foot`]).
-    let (st, ct) = sin_cos(pre.theta);
     let (sz, cz) = sin_cos(pre.theta_z);
     let rf = frame(sz, cz, st, ct);
     let iw = rf * sip.inertia * rf.transpose();

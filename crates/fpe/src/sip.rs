@@ -300,8 +300,9 @@ impl Sip {
 /// negated: R_z(α_z) R_y(−α) ẑ = (−sin α cos α_z, −sin α sin α_z, cos α).
 #[must_use]
 pub fn swing_leg_direction(alpha: f64, alpha_z: f64) -> Vector3<f64> {
-    let sa = sin(alpha);
-    Vector3::new(-sa * cos(alpha_z), -sa * sin(alpha_z), cos(alpha))
+    // One sincos per angle (bit-identical to sin and cos apart, half the work).
+    let ((sa, ca), (sz, cz)) = (sin_cos(alpha), sin_cos(alpha_z));
+    Vector3::new(-sa * cz, -sa * sz, ca)
 }
 
 /// The swing angle α that puts the foot on the ground at tilt θ for a given α_z, eq. 22

@@ -300,7 +300,7 @@ fn solve_falling(
 
 /// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals.
 fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResult) -> SfpeResult {
-    let Some((pre, imp)) = p.eval(&x) else {
+    let Some((pre, imp, (s, c))) = p.eval(&x) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };
@@ -311,7 +311,6 @@ fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResu
     let sip = p.sip;
     let e = sip.upright_energy();
     // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
-    let (s, c) = sin_cos(pre.theta);
     let mm = sip.mass_matrix_sc(s, c);
     let u = Vector2::new(pre.omega, pre.gamma);
     let (sa, ca) = sin_cos(x.x);

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
-use crate::impact::{Impact, impact};
+use crate::impact::{Impact, impact_sc};
 use crate::math::{atan, cos, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
@@ -49,20 +49,22 @@ impl Problem<'_> {
         atan(tan(0.5 * alpha) / cos(alpha_z))
     }
 
-    /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z).
-    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact)> {
+    /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z), with
+    /// (sin θ⁻, cos θ⁻) (taken once for eq. 21/23, the impact and the caller).
+    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact, (f64, f64))> {
         let th = Self::theta_pre(x.x, x.y).max(self.theta0);
-        let (w, g) = self.sip.rates_at(th, self.t0, self.k0, 1.0)?;
+        let (s, c) = sin_cos(th);
+        let (w, g) = self.sip.rates_at_sc(s, c, self.t0, self.k0, 1.0)?;
         let pre = SipState {
             theta_z: 0.0,
             theta: th,
             gamma: g,
             omega: w,
         };
-        Some((pre, impact(self.sip, &pre, x.x, x.y)?))
+        Some((pre, impact_sc(self.sip, &pre, (s, c), x.x, x.y)?, (s, c)))
     }
 
-    /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`impact()`] in the
+    /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`crate::impact()`] in the
     /// pre-impact heading frame (θ_z⁻ = 0), four transcendentals per call:
     /// tan θ⁻ = tan(α/2)/cos α_z; k^γ⁺ = ẑ·H_B⁻ (the γ row of P⁺u⁺ = Sᵀ𝕄ν⁻);
     /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both. The inertia terms
@@ -168,7 +170,7 @@ mod tests {
             Vector2::new(0.5, 0.2),
             Vector2::new(0.7, -0.4),
         ] {
-            let (pre, imp) = p.eval(&x).unwrap();
+            let (pre, imp, _) = p.eval(&x).unwrap();
             let e = sip.upright_energy();
             let full = Vector2::new(
                 (imp.kinetic_after + sip.potential_energy(pre.theta) - e) / e,
