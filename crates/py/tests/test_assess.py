@@ -103,3 +103,16 @@ def test_dataframe(trial):
     for c in ("xcom_x", "xcom_y", "mos_ml_left", "mos_ml_right", "xcom_margin", "class"):
         assert c in df.columns
     assert df["class"].dtype.name == "category"
+
+
+def test_dataframe_has_the_values_and_does_not_alias_the_result():
+    t, com, left, right = standing(50)
+    v = poise.assess(t, com, left, right, com_velocity=np.zeros_like(com))
+    df = poise.to_dataframe(v)
+    np.testing.assert_array_equal(df["xcom_margin"].to_numpy(), v["xcom_margin"])
+    np.testing.assert_array_equal(df["mos_ml_left"].to_numpy(), v["mos_ml"][:, 0])
+    before = v["xcom_margin"].copy()
+    df.loc[df.index[0], "xcom_margin"] = 123.0  # a write to the frame ...
+    df.loc[df.index[1], "mos_ml_left"] = 123.0
+    np.testing.assert_array_equal(v["xcom_margin"], before)  # ... leaves the result alone
+    assert v["mos_ml"][1, 0] != 123.0

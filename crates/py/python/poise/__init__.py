@@ -246,6 +246,8 @@ def to_dataframe(result: Mapping[str, Any], index: Optional[str] = "t"):
         elif a.ndim == 1:
             cols[k] = a
         n = len(a) if n is None else n
+    # A copy (~0.5 s for 10^6 verdicts): with copy=False even pandas 3 writes through
+    # to the result's arrays (test_dataframe_..._does_not_alias_the_result).
     df = pd.DataFrame(cols)
     for k in ("class", "reason", "phase", "kind", "side", "detector"):
         if k in df and not pd.api.types.is_numeric_dtype(df[k]):
