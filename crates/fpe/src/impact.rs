@@ -104,8 +104,7 @@ pub(crate) fn impact_sc(
     let v_pre = w_pre.cross(&r_ag);
 
     let (tz, th) = leg_angles(&r_bg, pre.theta_z);
-    let (stz, ctz) = sin_cos(tz);
-    let (sth, cth) = sin_cos(th);
+    let ((stz, ctz), (sth, cth)) = leg_sin_cos(&r_bg, tz, th);
     let y_post = Vector3::new(-stz, ctz, 0.0);
     // Post-impact partial velocities (v_G, Ω) for u = (ω, γ) about B.
     let s = [
@@ -146,6 +145,21 @@ pub(crate) fn impact_sc(
         trailing_foot_vz: trailing.z,
     };
     (out.post.is_finite() && out.kinetic_after.is_finite()).then_some(out)
+}
+
+/// (sin, cos) of the leg angles (θ_z, θ) of [`leg_angles`] for the vector `r`, from its
+/// components (r_h = |r_xy|, n = |r|: cos θ = r_z/n, sin|θ| = r_h/n, and (cos, sin) θ_z
+/// = ±(r_x, r_y)/r_h, the sign that of θ) rather than two more sincos; by sincos where
+/// r is (nearly) vertical and the heading is the reference's.
+fn leg_sin_cos(r: &Vector3<f64>, tz: f64, th: f64) -> ((f64, f64), (f64, f64)) {
+    let rh = crate::math::hypot(r.x, r.y);
+    let n = r.norm();
+    if rh.is_nan() || rh <= 1e-9 * n {
+        return (sin_cos(tz), sin_cos(th));
+    }
+    let sign = if th < 0.0 { -1.0 } else { 1.0 };
+    let cth = (r.z / n).clamp(-1.0, 1.0);
+    ((sign * r.y / rh, sign * r.x / rh), (sign * rh / n, cth))
 }
 
 /// F = R_z(θ_z) R_y(θ) from the sines and cosines (see [`crate::leg_frame`]).

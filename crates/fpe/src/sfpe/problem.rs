@@ -83,35 +83,42 @@ impl Problem<'_> {
         let l = sip.length;
         // Heading frame (θ_z⁻ = 0): R_y(θ⁻) takes leg-frame vectors to it, so with
         // a = R_yᵀ v the rotational terms vᵀ I_W w are aᵀ I_F b — no I_W to build.
-        let to_leg = |v: &Vector3<f64>| Vector3::new(c * v.x - s * v.z, v.y, s * v.x + c * v.z);
-        let r_ag = Vector3::new(s * l, 0.0, c * l);
+        // The products with the zero components of r_AG = L (sin θ⁻, 0, cos θ⁻),
+        // Ω⁻ = (0, ω, γ), ŷ″ = (ŷ″_x, ŷ″_y, 0) and ẑ are left out: the same sums to the
+        // bit (x + 0 = x), a fifth fewer operations.
+        let (sl, cl) = (s * l, c * l);
         // r_BG = R_y(θ⁻) (−sin α cos α_z, −sin α sin α_z, cos α) L.
         let (bx, by, bz) = (-sa * cz * l, -sa * sz * l, ca * l);
         let r_bg = Vector3::new(c * bx + s * bz, by, -s * bx + c * bz);
-        let w_pre = Vector3::new(0.0, w, g);
-        let v_pre = w_pre.cross(&r_ag);
+        // v⁻ = Ω⁻ × r_AG.
+        let v_pre = Vector3::new(w * cl, g * sl, -(w * sl));
         let rh = sqrt(r_bg.x * r_bg.x + r_bg.y * r_bg.y);
-        let y2 = if rh > 0.0 {
-            Vector3::new(-r_bg.y / rh, r_bg.x / rh, 0.0)
+        let (y2x, y2y) = if rh > 0.0 {
+            (-r_bg.y / rh, r_bg.x / rh)
         } else {
-            Vector3::y()
+            (0.0, 1.0)
         };
         let m = sip.mass;
         let i = &sip.inertia;
         // Post-impact partial velocities (ŷ″ × r_BG, ŷ″) and (ẑ × r_BG, ẑ).
-        let sv0 = y2.cross(&r_bg);
-        let sv1 = Vector3::new(-r_bg.y, r_bg.x, 0.0);
-        let (a0, a1, b) = (to_leg(&y2), to_leg(&Vector3::z()), to_leg(&w_pre));
+        let sv0 = Vector3::new(y2y * r_bg.z, -(y2x * r_bg.z), y2x * r_bg.y - y2y * r_bg.x);
+        let (sv1x, sv1y) = (-r_bg.y, r_bg.x);
+        // Leg-frame ŷ″, ẑ and Ω⁻: (c x − s z, y, s x + c z).
+        let a0 = Vector3::new(c * y2x, y2y, s * y2x);
+        let a1 = Vector3::new(-s, 0.0, c);
+        let b = Vector3::new(-(s * g), w, c * g);
         let (ia0, ia1) = (i * a0, i * a1);
+        let dot1 = |v: &Vector3<f64>| sv1x * v.x + sv1y * v.y; // ẑ × r_BG · v
+        let dot_a1 = |v: &Vector3<f64>| -s * v.x + c * v.z; // a1 · v
         let p = Matrix2::new(
             m * sv0.dot(&sv0) + a0.dot(&ia0),
-            m * sv0.dot(&sv1) + a1.dot(&ia0),
-            m * sv1.dot(&sv0) + a0.dot(&ia1),
-            m * sv1.dot(&sv1) + a1.dot(&ia1),
+            m * (sv0.x * sv1x + sv0.y * sv1y) + dot_a1(&ia0),
+            m * dot1(&sv0) + a0.dot(&ia1),
+            m * (sv1x * sv1x + sv1y * sv1y) + dot_a1(&ia1),
         );
         let rhs = Vector2::new(
             m * sv0.dot(&v_pre) + b.dot(&ia0),
-            m * sv1.dot(&v_pre) + b.dot(&ia1),
+            m * dot1(&v_pre) + b.dot(&ia1),
         );
         let Some(u) = crate::impact::solve2(&p, &rhs) else {
             return nan;
