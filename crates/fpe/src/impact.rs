@@ -78,16 +78,17 @@ pub fn leg_angles(r: &Vector3<f64>, theta_z_ref: f64) -> (f64, f64) {
 /// COG) or any number is not finite.
 #[must_use]
 pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Impact> {
-    impact_sc(sip, pre, sin_cos(pre.theta), alpha, alpha_z)
+    let d = swing_leg_direction(alpha, alpha_z);
+    impact_sc(sip, pre, sin_cos(pre.theta), &d)
 }
 
-/// [`impact()`] given (sin θ, cos θ) of `pre.theta`, for callers that have them.
+/// [`impact()`] given (sin θ, cos θ) of `pre.theta` and the swing leg's direction
+/// [`swing_leg_direction`]`(α, α_z)`, for callers that have them.
 pub(crate) fn impact_sc(
     sip: &Sip,
     pre: &SipState,
     (st, ct): (f64, f64),
-    alpha: f64,
-    alpha_z: f64,
+    d: &Vector3<f64>,
 ) -> Option<Impact> {
     let m = sip.mass;
     let l = sip.length;
@@ -97,7 +98,7 @@ pub(crate) fn impact_sc(
     let rf = frame(sz, cz, st, ct);
     let iw = rf * sip.inertia * rf.transpose();
     let r_ag = Vector3::new(st * cz, st * sz, ct) * l;
-    let b = r_ag - rf * swing_leg_direction(alpha, alpha_z) * l;
+    let b = r_ag - rf * d * l;
     let r_bg = r_ag - b;
     let y_pre = Vector3::new(-sz, cz, 0.0);
     let w_pre = Vector3::z() * pre.gamma + y_pre * pre.omega;

@@ -24,7 +24,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::{self, LmStatus};
-use crate::math::{cos, sin_cos, sqrt, tan};
+use crate::math::{sqrt, tan};
 use crate::sip::{Sip, SipState, rot_z};
 use problem::Problem;
 pub use types::{SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
@@ -300,7 +300,7 @@ fn solve_falling(
 
 /// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals.
 fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResult) -> SfpeResult {
-    let Some((pre, imp, (s, c))) = p.eval(&x) else {
+    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };
@@ -313,13 +313,12 @@ fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResu
     // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
     let mm = sip.mass_matrix_sc(s, c);
     let u = Vector2::new(pre.omega, pre.gamma);
-    let (sa, ca) = sin_cos(x.x);
     let te = imp.kinetic_after + e * c;
     let kref = p.kref;
     let pre_w = SipState { theta_z: tz, ..pre };
     let res = [
         (0.5 * u.dot(&(mm * u)) + e * c - p.t0) / e, // eq. 21
-        c * (1.0 - ca) - s * sa * cos(x.y),          // eq. 22 (B_z / L)
+        c * (1.0 - ca) - s * sa * cz,                // eq. 22 (B_z / L)
         ((mm * u).y - p.k0) / kref,                  // eq. 23
         (te - e) / e,                                // eq. 27
         imp.vertical_momentum_after / kref,          // eq. 28

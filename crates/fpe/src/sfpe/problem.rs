@@ -4,7 +4,7 @@
 use nalgebra::{Matrix2, Vector2, Vector3};
 
 use crate::impact::{Impact, impact_sc};
-use crate::math::{atan, cos, sin_cos, sqrt, tan};
+use crate::math::{atan, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
 /// Gauss–Legendre nodes and weights on [0, 1], 8 points.
@@ -31,6 +31,15 @@ pub(super) const GL8: [(f64, f64); 8] = {
     t
 };
 
+/// Sines and cosines of θ⁻ (s, c), α (sa, ca) and cos α_z at an [`Problem::eval`].
+pub(super) struct Trig {
+    pub(super) s: f64,
+    pub(super) c: f64,
+    pub(super) sa: f64,
+    pub(super) ca: f64,
+    pub(super) cz: f64,
+}
+
 /// The problem data shared by the residual evaluations.
 pub(super) struct Problem<'a> {
     pub(super) sip: &'a Sip,
@@ -44,15 +53,12 @@ pub(super) struct Problem<'a> {
 }
 
 impl Problem<'_> {
-    /// θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z.
-    fn theta_pre(alpha: f64, alpha_z: f64) -> f64 {
-        atan(tan(0.5 * alpha) / cos(alpha_z))
-    }
-
-    /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z), with
-    /// (sin θ⁻, cos θ⁻) (taken once for eq. 21/23, the impact and the caller).
-    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact, (f64, f64))> {
-        let th = Self::theta_pre(x.x, x.y).max(self.theta0);
+    /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z), with the
+    /// sines and cosines it took (each once, shared by eq. 21–24 and the caller's
+    /// re-check). θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z.
+    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact, Trig)> {
+        let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
+        let th = atan(tan(0.5 * x.x) / cz).max(self.theta0);
         let (s, c) = sin_cos(th);
         let (w, g) = self.sip.rates_at_sc(s, c, self.t0, self.k0, 1.0)?;
         let pre = SipState {
@@ -61,7 +67,10 @@ impl Problem<'_> {
             gamma: g,
             omega: w,
         };
-        Some((pre, impact_sc(self.sip, &pre, (s, c), x.x, x.y)?, (s, c)))
+        // swing_leg_direction(α, α_z) from the same sines and cosines.
+        let d = Vector3::new(-sa * cz, -sa * sz, ca);
+        let imp = impact_sc(self.sip, &pre, (s, c), &d)?;
+        Some((pre, imp, Trig { s, c, sa, ca, cz }))
     }
 
     /// Residuals of eq. 27 and 28, dimensionless — the lean form of [`crate::impact()`] in the
