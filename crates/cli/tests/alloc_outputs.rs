@@ -12,8 +12,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use nalgebra::Vector3;
-use poise::{Assessor, AssessorSettings, Contact, FootSample, Sample, Subject, Verdict};
+use poise::{Assessor, AssessorSettings, Sample, Subject, Verdict};
 use poise_cli::assess::scene::SceneWriter;
 use poise_cli::assess::{OutputSettings, Outputs, Sink};
 use poise_cli::cdr::CdrWriter;
@@ -74,23 +73,7 @@ fn verdicts(n: u64) -> Vec<(u64, Sample, Verdict)> {
     (0..n)
         .map(|i| {
             let b = body_state(i, 1000.0, Scenario::Overground);
-            let v3 = |p: Option<poise_cli::schema::Vec3>| {
-                p.map_or(Vector3::from_element(f64::NAN), |p| {
-                    Vector3::new(p.x, p.y, p.z)
-                })
-            };
-            let foot = |f: &poise_cli::schema::FootState| {
-                FootSample::from_cop(
-                    v3(f.cop),
-                    if f.contact { Contact::On } else { Contact::Off },
-                )
-            };
-            let mut s = Sample::new(
-                b.timestamp.seconds(),
-                v3(b.com),
-                Some(v3(b.com_velocity)),
-                [foot(&b.left), foot(&b.right)],
-            );
+            let mut s = poise_cli::assess::engine::body_sample(&b);
             if i % 7 == 0 {
                 s.com.x = f64::NAN; // invalid input: a reason with detail text
             }

@@ -273,18 +273,7 @@ impl Engine {
             let v = Verdict::invalid(t, Reason::NotFinite(Input::ComPosition));
             return sink.verdict(log_ns, channel, &v, None, note);
         };
-        let foot = |f: &crate::schema::FootState| {
-            FootSample::from_cop(
-                v3(f.cop),
-                if f.contact { Contact::On } else { Contact::Off },
-            )
-        };
-        let sample = Sample::new(
-            t,
-            v3(b.com),
-            b.com_velocity.map(|v| v3(Some(v))),
-            [foot(&b.left), foot(&b.right)],
-        );
+        let sample = body_sample(b);
         self.last_body_t = Some(t);
         let v = self.assessor.assess(&sample);
         sink.verdict(log_ns, channel, &v, Some(&sample), note)
@@ -327,6 +316,24 @@ impl Engine {
 }
 
 /// A position, NaN where missing (the core reports it as invalid input).
+/// The core's sample of a body state: its time (s), CoM (m) and CoM velocity (m/s, `None`
+/// when absent), each foot's CoP (m, NaN when absent) and contact on/off.
+#[must_use]
+pub fn body_sample(b: &BodyState) -> Sample {
+    let foot = |f: &crate::schema::FootState| {
+        FootSample::from_cop(
+            v3(f.cop),
+            if f.contact { Contact::On } else { Contact::Off },
+        )
+    };
+    Sample::new(
+        b.timestamp.seconds(),
+        v3(b.com),
+        b.com_velocity.map(|v| v3(Some(v))),
+        [foot(&b.left), foot(&b.right)],
+    )
+}
+
 fn v3(p: Option<Vec3>) -> Vector3<f64> {
     p.map_or(Vector3::from_element(f64::NAN), |p| {
         Vector3::new(p.x, p.y, p.z)

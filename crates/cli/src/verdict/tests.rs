@@ -159,8 +159,7 @@ fn json_numbers_are_serde_jsons_text() {
 /// stable, stepping and invalid samples, with and without the sample.
 #[test]
 fn direct_cdr_encoding_is_the_message_encoding() {
-    use nalgebra::Vector3;
-    use poise::{Assessor, AssessorSettings, Contact, FootSample, Sample, Subject};
+    use poise::{Assessor, AssessorSettings, Subject};
 
     use crate::cdr::CdrWriter;
     use crate::synth::{Scenario, body_state};
@@ -170,23 +169,7 @@ fn direct_cdr_encoding_is_the_message_encoding() {
     let mut reason = String::new();
     for i in 0..3000u64 {
         let b = body_state(i, 1000.0, Scenario::Overground);
-        let v3 = |p: Option<crate::schema::Vec3>| {
-            p.map_or(Vector3::from_element(f64::NAN), |p| {
-                Vector3::new(p.x, p.y, p.z)
-            })
-        };
-        let foot = |f: &crate::schema::FootState| {
-            FootSample::from_cop(
-                v3(f.cop),
-                if f.contact { Contact::On } else { Contact::Off },
-            )
-        };
-        let mut s = Sample::new(
-            b.timestamp.seconds(),
-            v3(b.com),
-            Some(v3(b.com_velocity)),
-            [foot(&b.left), foot(&b.right)],
-        );
+        let mut s = crate::assess::engine::body_sample(&b);
         if i % 7 == 0 {
             s.com.x = f64::NAN;
         }
