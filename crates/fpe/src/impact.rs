@@ -169,17 +169,21 @@ fn frame(sz: f64, cz: f64, st: f64, ct: f64) -> Matrix3<f64> {
 }
 
 /// Solves a 2×2 system, `None` if (relatively) singular or not finite.
+#[inline]
 pub(crate) fn solve2(a: &Matrix2<f64>, b: &Vector2<f64>) -> Option<Vector2<f64>> {
-    let det = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)];
-    let scale = a.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+    let (a00, a10, a01, a11) = (a.m11, a.m21, a.m12, a.m22);
+    let det = a00 * a11 - a01 * a10;
+    // max |a_ij| in storage order, written out (the iterator fold did not inline).
+    let scale = 0.0_f64
+        .max(a00.abs())
+        .max(a10.abs())
+        .max(a01.abs())
+        .max(a11.abs());
     if !det.is_finite() || det.abs() <= 1e-14 * scale * scale {
         return None;
     }
-    let x = Vector2::new(
-        a[(1, 1)] * b.x - a[(0, 1)] * b.y,
-        a[(0, 0)] * b.y - a[(1, 0)] * b.x,
-    ) / det;
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    let (x, y) = ((a11 * b.x - a01 * b.y) / det, (a00 * b.y - a10 * b.x) / det);
+    (x.is_finite() && y.is_finite()).then(|| Vector2::new(x, y))
 }
 
 /// Helper for tests and the simulator: cosine of the inter-leg angle, a check of eq. 24.
