@@ -63,19 +63,27 @@ fn main() {
     }
 }
 
+/// The SIP of one input as the advisor builds it, and the SFPE settings it uses (its step
+/// bound from the capture settings); `None` when the state gives no pendulum.
+fn sfpe_problem(w: &walk::WalkInput) -> Option<(poise_fpe::SipFromCog, poise_fpe::SfpeSettings)> {
+    let adv = walk::advisor(w.mass, w.height);
+    let rel = w.input.com - w.input.pivot;
+    let (v, h) = (w.input.com_velocity, w.input.heading);
+    let g = poise_fpe::STANDARD_GRAVITY;
+    let f = poise_fpe::sip_from_cog(&adv.body, &rel, &v, h, g, true).ok()?;
+    let mut s = adv.settings.sfpe;
+    s.max_step_length = adv.settings.capture.max_step_length;
+    Some((f, s))
+}
+
 /// One line per input of the cold SFPE: status, α, α_z, landing (m), full precision —
 /// for diffing two builds (`dump > a.txt`, change, `dump > b.txt`).
 fn dump(inputs: &[walk::WalkInput]) {
     use poise_fpe::*;
     for (n, w) in inputs.iter().enumerate() {
-        let adv = walk::advisor(w.mass, w.height);
-        let rel = w.input.com - w.input.pivot;
-        let (v, h, g) = (w.input.com_velocity, w.input.heading, STANDARD_GRAVITY);
-        let Ok(f) = sip_from_cog(&adv.body, &rel, &v, h, g, true) else {
+        let Some((f, s)) = sfpe_problem(w) else {
             continue;
         };
-        let mut s = adv.settings.sfpe;
-        s.max_step_length = adv.settings.capture.max_step_length;
         match sfpe(&f.sip, &f.state, &s) {
             Ok(r) => println!(
                 "{n} {:?} {:e} {:e} {:e} {:e} {}",
@@ -104,14 +112,9 @@ fn compare_warm(inputs: &[walk::WalkInput]) {
             key = w.trial;
             hint.clear();
         }
-        let adv = walk::advisor(w.mass, w.height);
-        let rel = w.input.com - w.input.pivot;
-        let (v, h, g) = (w.input.com_velocity, w.input.heading, STANDARD_GRAVITY);
-        let Ok(f) = sip_from_cog(&adv.body, &rel, &v, h, g, true) else {
+        let Some((f, s)) = sfpe_problem(w) else {
             continue;
         };
-        let mut s = adv.settings.sfpe;
-        s.max_step_length = adv.settings.capture.max_step_length;
         let (Ok(cold), Ok(warm)) = (
             sfpe(&f.sip, &f.state, &s),
             sfpe_warm(&f.sip, &f.state, &s, &mut hint),
@@ -229,14 +232,9 @@ fn compare(inputs: &[walk::WalkInput]) {
     let mut tally: BTreeMap<String, usize> = BTreeMap::new();
     let mut worst_new = 0.0_f64;
     for w in inputs {
-        let adv = walk::advisor(w.mass, w.height);
-        let rel = w.input.com - w.input.pivot;
-        let (v, h, g) = (w.input.com_velocity, w.input.heading, STANDARD_GRAVITY);
-        let Ok(f) = sip_from_cog(&adv.body, &rel, &v, h, g, true) else {
+        let Some((f, s)) = sfpe_problem(w) else {
             continue;
         };
-        let mut s = adv.settings.sfpe;
-        s.max_step_length = adv.settings.capture.max_step_length;
         let new = sfpe(&f.sip, &f.state, &s);
         let old = sfpe_reference(&f.sip, &f.state, &s, 0.02);
         let (Ok(new), Ok(old)) = (new, old) else {
