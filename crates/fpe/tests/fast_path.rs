@@ -208,3 +208,72 @@ fn warm_start_finds_the_cold_root() {
     }
     assert!(warm_roots > 500, "{warm_roots}");
 }
+
+/// The seeded random CoM states of `examples/sfpe_walk.rs random` (the same generator):
+/// offset ≤ 0.3 m at 0.8–1.0 m height, ≤ 1.5 m/s horizontal, |v_z| ≤ 0.1 m/s.
+fn random_inputs(n: usize) -> Vec<StepInput> {
+    let mut seed: u64 = 0x5eed_f00d;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
+            let z = 0.8 + 0.2 * next();
+            let vz = 0.2 * next() - 0.1;
+            StepInput {
+                pivot: nalgebra::Vector3::zeros(),
+                com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), z),
+                com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), vz),
+                heading: 6.3 * next() - 3.15,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn beyond_step_bound_from_the_bracket_agrees_with_the_lm() {
+    // r₂₇(α_lim, 0) > 0 used to send the LM off from α_lim; now BeyondStepBound is read
+    // off the bracket when r₂₇ > 0 also at α_z = ±α_z,max and where eq. 28 vanishes to
+    // first order. These eight states (of 50 000) have r₂₇(α_lim, 0) > 0 and r₂₇ > 0 at
+    // ±α_z,max, yet a root at α ≈ α_lim − 0.002, |α_z| ≈ 0.1 (the LM finds it in 4
+    // iterations): they must stay OneStep.
+    let adv = walk::advisor(70.0, 1.70);
+    let mut s = adv.settings.sfpe;
+    s.max_step_length = adv.settings.capture.max_step_length;
+    let inputs = random_inputs(48_118);
+    let sip_of = |w: &StepInput| {
+        sip_from_cog(
+            &adv.body,
+            &(w.com - w.pivot),
+            &w.com_velocity,
+            w.heading,
+            STANDARD_GRAVITY,
+            true,
+        )
+    };
+    for n in [20637, 36228, 37133, 40549, 41997, 44543, 47931, 48117] {
+        let f = sip_of(&inputs[n]).unwrap();
+        let r = sfpe(&f.sip, &f.state, &s).unwrap();
+        assert_eq!(r.status, SfpeStatus::OneStep, "state {n}");
+        assert!(r.step.alpha > s.alpha_limit(f.sip.length) - 0.01 && r.step.alpha_z.abs() > 0.05);
+        assert!(r.max_equation_residual < 1e-9);
+    }
+    // And on the first 4 000 falling away (where the reference is the LM alone): the
+    // same statuses, BeyondStepBound included.
+    let mut beyond = 0;
+    for w in &inputs[..4000] {
+        let Ok(f) = sip_of(w) else { continue };
+        if f.state.omega < 0.0 {
+            continue;
+        }
+        let new = sfpe(&f.sip, &f.state, &s).unwrap();
+        let old = sfpe_reference(&f.sip, &f.state, &s, 0.02).unwrap();
+        assert_eq!(new.status, old.status, "{:?}", f.state);
+        beyond += usize::from(new.status == SfpeStatus::BeyondStepBound);
+    }
+    assert!(beyond > 100, "{beyond}");
+}

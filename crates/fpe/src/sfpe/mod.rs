@@ -36,6 +36,10 @@ const WARM_RESIDUAL: f64 = 0.05;
 const WARM_BUDGET: u32 = 6;
 /// … and from the cold start, before the LM runs.
 const COLD_BUDGET: u32 = 8;
+/// Illinois steps along α before the first cold Newton–Broyden try …
+const EARLY_ILLINOIS: u32 = 6;
+/// … and in all before the LM (its start, as sessions 1–2).
+const ILLINOIS: u32 = 6;
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
 /// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
@@ -240,22 +244,56 @@ fn solve_falling(
     let mut r_a0 = None; // r(a0, 0) when already evaluated: the LM's first residual
     if root.is_none() {
         let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0));
-        let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+        let (mut r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+        // A fall from a turning point: r(2θ₀, 0) is not finite by round-off alone. When
+        // it is positive read so, the bracket and Newton run as for any other fall; when
+        // that finds no root the LM runs as it did (from the midpoint).
+        let mut turning = false;
+        if fast && now.omega == 0.0 && !r_lo.x.is_finite() && r_hi.x < 0.0 {
+            let r = p.residual_at_turning(&Vector2::new(a_lo, 0.0));
+            if r.x > 0.0 {
+                (r_lo, turning) = (r, true);
+            }
+        }
         if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
         } else if r_lo.x <= 0.0 {
             (a0, r_a0) = (a_lo, Some(r_lo));
         } else if r_hi.x >= 0.0 {
             (a0, r_a0) = (a_hi, Some(r_hi));
+            let x_hi = Vector2::new(a_hi, 0.0);
+            let beyond = |z: f64| res(&Vector2::new(a_hi, z.clamp(-az, az))).x > tol;
+            if fast
+                && r_hi.x > tol
+                && beyond(-newton::fd_column(res, &x_hi, &r_hi, 1, fd, az).y.recip() * r_hi.y)
+                && beyond(-az)
+                && beyond(az)
+            {
+                result.status = SfpeStatus::BeyondStepBound;
+                return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
+            }
         } else {
-            let b = bracket::illinois(r1, (a_lo, r_lo), (a_hi, r_hi), 6);
-            a0 = b.estimate;
-            if fast {
+            let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
+            let newton_from = |b: &bracket::Illinois| {
                 let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
                 let x = Vector2::new(a1, 0.0);
                 let col0 = (r1v - r2v) / (a1 - a2);
                 let col1 = newton::fd_column(res, &x, &r1v, 1, fd, az);
                 let j = Matrix2::from_columns(&[col0, col1]);
-                root = newton::newton(res, x, r1v, j, &search(COLD_BUDGET));
+                newton::newton(res, x, r1v, j, &search(COLD_BUDGET))
+            };
+            if fast {
+                b.run(r1, EARLY_ILLINOIS);
+                root = newton_from(&b);
+            }
+            if root.is_none() {
+                let tried = fast.then_some(b.steps);
+                b.run(r1, ILLINOIS);
+                if tried.is_some_and(|n| n < b.steps) {
+                    root = newton_from(&b);
+                }
+            }
+            if !turning {
+                a0 = b.estimate();
             }
         }
     }

@@ -79,6 +79,17 @@ impl Problem<'_> {
     /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both. The inertia terms
     /// are taken in the leg frame (aᵀ I_F b with a = R_yᵀ v), so I_W is never formed.
     pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        self.residual_with(x, false)
+    }
+
+    /// [`Problem::residual`] for a fall from a turning point (ω₀ = 0): there the Routh
+    /// radicand at θ⁻ = θ₀ is zero and computed a few ulps below it, which `turning`
+    /// reads as ω⁻ = 0 (so r(2θ₀, 0) is finite).
+    pub(super) fn residual_at_turning(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        self.residual_with(x, true)
+    }
+
+    fn residual_with(&self, x: &Vector2<f64>, turning: bool) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
         let (sa, ca) = sin_cos(x.x);
@@ -86,7 +97,7 @@ impl Problem<'_> {
         let t = (sa / (1.0 + ca) / cz).max(self.tan0);
         let c = 1.0 / sqrt(1.0 + t * t);
         let s = t * c;
-        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
+        let Some((w, g)) = sip.rates_at_sc_floored(s, c, self.t0, self.k0, 1.0, turning) else {
             return nan;
         };
         let l = sip.length;
@@ -198,6 +209,54 @@ mod tests {
                 p.residual(&x)
             );
         }
+    }
+
+    #[test]
+    fn a_fall_from_a_turning_point_has_a_finite_residual_at_the_earliest_step() {
+        // ω₀ = 0 (the approach turned at θ₀): at α = 2θ₀, α_z = 0 the pre-impact state is
+        // the current one, so eq. 27–28 there follow from `impact()` on (θ₀, γ₀, ω = 0)
+        // directly — the full 6-D impulse form, not the lean residual. The lean residual
+        // re-derives θ⁻ from tan(α/2), and the radicand lands a few ulps below zero on
+        // some states (NaN); `residual_at_turning` must be finite on all and match.
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let e = sip.upright_energy();
+        let kref = 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98);
+        let mut plain_nan = 0;
+        for n in 0..200 {
+            let theta0 = 0.02 + 0.001 * f64::from(n);
+            let now = SipState {
+                theta_z: 0.0,
+                theta: theta0,
+                gamma: 0.5 - 0.005 * f64::from(n),
+                omega: 0.0,
+            };
+            let p = Problem {
+                sip: &sip,
+                t0: sip.total_energy(&now),
+                k0: sip.vertical_momentum(&now),
+                theta0,
+                tan0: tan(theta0),
+                kref,
+            };
+            let x = Vector2::new(2.0 * theta0, 0.0);
+            let imp = crate::impact(&sip, &now, x.x, 0.0).unwrap();
+            let full = Vector2::new(
+                (imp.kinetic_after + sip.potential_energy(theta0) - e) / e,
+                imp.vertical_momentum_after / kref,
+            );
+            let r = p.residual_at_turning(&x);
+            // ω⁻ = √(radicand/M_eff) turns a radicand of round-off size (~1e-13 J) into
+            // ω⁻ ~ 1e-8 rad/s where it lands above zero: agreement to 1e-9, not 1e-12.
+            assert!((r - full).amax() < 1e-9, "θ₀ {theta0}: {r:?} vs {full:?}");
+            let plain = p.residual(&x);
+            if plain.x.is_nan() {
+                plain_nan += 1;
+            } else {
+                assert_eq!(plain, r, "the floor only acts below zero");
+            }
+        }
+        assert!(plain_nan > 0, "the round-off case is exercised");
     }
 
     #[test]
