@@ -7,6 +7,8 @@
    (vectorised, no Python loop).
 2. One real recording (gaitalytics' treadmill_events.c3d): poise.assess_markers on the
    whole trial vs gaitalytics' SpatialFeatures (its margin of stability per cycle).
+3. The same recording played back-to-back up to 10^6 frames: assess_markers end to end
+   (marker front end with events and filters, then the Assessor), 1 thread and all cores.
 """
 from __future__ import annotations
 
@@ -134,6 +136,7 @@ def main() -> int:
 
     trial = DATA / "gaitalytics" / "treadmill_events.c3d"
     rec_rows = []
+    long_rows = []
     if trial.exists():
         rec = poise.import_c3d(trial)
         f = rec["markers"].shape[0]
@@ -141,6 +144,7 @@ def main() -> int:
                                                        subject={"mass": 55.3, "height": 1.72}))
         tio, tiom, _ = best(lambda: poise.import_c3d(trial))
         rec_rows.append(("poise.import_c3d + assess_markers", f, tp + tio, tpm + tiom))
+        long_rows.extend(recording_repeated(rec, n, cores))
         try:
             ga = gaitalytics_mos(trial)
             if ga is not None:
@@ -152,7 +156,7 @@ def main() -> int:
 
     print()
     print(f"{'scenario':52s} {'samples':>9s} {'best s':>9s} {'median s':>9s} {'CPU s':>7s} {'µs/sample':>10s} {'ratio':>8s}")
-    for group in (rows, rec_rows):
+    for group in (rows, rec_rows, long_rows):
         base = group[0][2] if group else 1.0
         for name, k, b, m in group:
             cpu = f"{CPU[name]:7.3f}" if name in CPU else f"{'':7s}"
@@ -165,6 +169,29 @@ def main() -> int:
           f" {CPU[parallel] / CPU[serial]:.3f}; on {cores} idle cores ~{CPU[parallel] / cores:.2f} s;"
           f" load average at end {os.getloadavg()[0]:.2f}")
     return 0
+
+
+def recording_repeated(rec, n, cores):
+    """The real recording played back-to-back up to n frames (the pelvis and foot markers
+    the front end reads): assess_markers end to end (front end, serial, then the
+    Assessor, chunked), one thread and every core. On real walking the FPE is asked
+    rarely (printed), unlike the synthetic walk above, where the contacts are unknown."""
+    k = 22  # LASIS … RMT5: pelvis and feet of this marker set
+    labels = rec["labels"][:k]
+    frames = rec["markers"][:, :k, :]
+    reps = -(-n // frames.shape[0])
+    big = np.ascontiguousarray(np.tile(frames, (reps, 1, 1))[:n])
+    rows, v = [], None
+    for th, label in ((1, "threads=1"), (None, f"threads={cores}")):
+        name = f"poise.assess_markers recording x{reps}, {label}"
+        tb, tm, out = best(lambda: poise.assess_markers(labels, big, rec["rate"],
+                                                          subject={"mass": 55.3, "height": 1.72},
+                                                          threads=th), repeat=2, name=name)
+        rows.append((name, n, tb, tm))
+        v = out["verdicts"]
+    c, share = fpe_calls(v)
+    print(f"FPE: recording x{reps}: {c} of {n} frames ask the foot placement estimator ({100 * share:.1f} %)")
+    return rows
 
 
 def gaitalytics_mos(trial):
