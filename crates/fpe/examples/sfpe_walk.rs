@@ -2,6 +2,7 @@
 //! samples, and the statuses the SFPE gave.
 //!
 //! `cargo run -p poise-fpe --release --example sfpe_walk -- [inputs.csv] [cold|warm]`
+//! (`verdicts`: also print each requirement, for diffing two builds)
 //! (no CSV: 20 000 samples of the synthetic walk, 10 ms apart; `random [n]`: n seeded
 //! random CoM states). `compare`: statuses and steps against the reference formulation. Instructions per SFPE
 //! call: `valgrind --tool=callgrind` on it and read the inclusive cost of
@@ -28,6 +29,7 @@ fn main() {
         (None, None) => walk::synthetic(20_000, 0.01),
     };
     let warm = args.iter().any(|a| a == "warm");
+    let verdicts = args.iter().any(|a| a == "verdicts");
     let mut counts: BTreeMap<String, usize> = BTreeMap::new();
     let mut key = (f64::NAN, f64::NAN, u32::MAX);
     let mut adv = walk::advisor(70.0, 1.70);
@@ -43,6 +45,9 @@ fn main() {
         } else {
             adv.requirement(&w.input)
         };
+        if verdicts {
+            println!("{r:?}");
+        }
         let k = match r {
             Ok(r) => format!("{r:?}")
                 .split([' ', '{', '('])

@@ -124,7 +124,7 @@ impl StepAdvisor {
     /// Assesses one sample. `Err` only for unusable input (non-finite, CoM not above
     /// the pivot, tilt ≥ 1.2 rad).
     pub fn assess(&self, input: &StepInput) -> Result<StepAdvice, FpeError> {
-        let p = self.parts(input, None)?;
+        let p = self.parts(input, None, false)?;
         let f2 = fpe2d(
             &p.planar,
             self.body.mass,
@@ -170,7 +170,7 @@ impl StepAdvisor {
         input: &StepInput,
         hint: Option<&mut SfpeHint>,
     ) -> Result<StepRequirement, FpeError> {
-        let p = self.parts(input, hint)?;
+        let p = self.parts(input, hint, true)?;
         let point = if falls_back(p.sfpe.status) {
             let g = self.settings.capture.gravity;
             let f2 = fpe2d(&p.planar, self.body.mass, p.i_perp, g)?;
@@ -181,8 +181,14 @@ impl StepAdvisor {
         Ok(self.verdict(&p, point))
     }
 
-    /// Everything but the planar FPE's solve (its input checks included).
-    fn parts(&self, input: &StepInput, hint: Option<&mut SfpeHint>) -> Result<Parts, FpeError> {
+    /// Everything but the planar FPE's solve (its input checks included); with
+    /// `verdict_only` the SFPE's step holds only what the verdict reads.
+    fn parts(
+        &self,
+        input: &StepInput,
+        hint: Option<&mut SfpeHint>,
+        verdict_only: bool,
+    ) -> Result<Parts, FpeError> {
         let s = &self.settings;
         if input.pivot.iter().any(|x| !x.is_finite()) {
             return Err(FpeError::NotFinite(Quantity::Pivot));
@@ -221,9 +227,11 @@ impl StepAdvisor {
         let mut sfpe_settings = s.sfpe;
         sfpe_settings.max_step_length = s.capture.max_step_length;
         let sfpe = if from_cog.state.theta < 1.2 {
-            match hint {
-                Some(h) => sfpe::solve_warm(&from_cog.sip, &from_cog.state, &sfpe_settings, h)?,
-                None => sfpe::solve(&from_cog.sip, &from_cog.state, &sfpe_settings)?,
+            let (sip, st) = (&from_cog.sip, &from_cog.state);
+            match (hint, verdict_only) {
+                (h, true) => sfpe::solve_for_verdict(sip, st, &sfpe_settings, h)?,
+                (Some(h), false) => sfpe::solve_warm(sip, st, &sfpe_settings, h)?,
+                (None, false) => sfpe::solve(sip, st, &sfpe_settings)?,
             }
         } else {
             return Err(FpeError::OutOfRange(Quantity::ComPosition));

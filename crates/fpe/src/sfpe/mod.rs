@@ -76,22 +76,43 @@ pub fn solve_reference(
     let m = Method {
         rk4_step: Some(rk4_step),
         newton: false,
+        verdict_only: false,
     };
     solve_with(sip, now, settings, m, None)
 }
 
+/// [`solve`] (or [`solve_warm`] with a hint) for the step advisor's verdict, which reads
+/// only the status and, for `OneStep`, the landing point and step length: the same
+/// status and landing point, bit for bit, without the rest of the step (energies,
+/// impulse, the eq. 21–28 re-check; for any status but `OneStep` the step is left at its
+/// default, and `max_equation_residual` at 0).
+pub(crate) fn solve_for_verdict(
+    sip: &Sip,
+    now: &SipState,
+    settings: &SfpeSettings,
+    hint: Option<&mut SfpeHint>,
+) -> Result<SfpeResult, FpeError> {
+    let m = Method {
+        verdict_only: true,
+        ..Method::FAST
+    };
+    solve_with(sip, now, settings, m, hint)
+}
+
 /// How to solve: the approach by RK4 (step in s) or in closed form; Newton–Broyden in
-/// front of the LM or the LM alone.
+/// front of the LM or the LM alone; the whole step or what a verdict reads.
 #[derive(Clone, Copy)]
 struct Method {
     rk4_step: Option<f64>,
     newton: bool,
+    verdict_only: bool,
 }
 
 impl Method {
     const FAST: Self = Self {
         rk4_step: None,
         newton: true,
+        verdict_only: false,
     };
 }
 
@@ -142,11 +163,11 @@ fn solve_with(
         let Some((sip2, st, wait)) = fall else {
             return Ok(result);
         };
-        let mut r = solve_falling(&sip2, &st, settings, result, m.newton, hint)?;
+        let mut r = solve_falling(&sip2, &st, settings, result, m, hint)?;
         r.step.time_to_impact += wait;
         return Ok(r);
     }
-    solve_falling(sip, now, settings, result, m.newton, hint)
+    solve_falling(sip, now, settings, result, m, hint)
 }
 
 /// Flies the SIP by RK4 (steps of `dt`, 20 ms by default, ≤ 1.5 s) until it falls away from upright
@@ -184,9 +205,10 @@ fn solve_falling(
     now: &SipState,
     settings: &SfpeSettings,
     mut result: SfpeResult,
-    fast: bool,
+    m: Method,
     hint: Option<&mut SfpeHint>,
 ) -> Result<SfpeResult, FpeError> {
+    let fast = m.newton;
     let rest = SipState {
         theta_z: 0.0,
         ..*now
@@ -199,12 +221,13 @@ fn solve_falling(
         tan0: tan(now.theta),
         kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
     };
+    let finish = |x, result| finish(&p, now, x, result, m.verdict_only);
     let a_lo = 2.0 * now.theta;
     let a_hi = settings.alpha_limit(sip.length);
     let az = settings.max_alpha_z;
     if a_lo >= a_hi {
         result.status = SfpeStatus::BeyondStepBound;
-        return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
+        return Ok(finish(Vector2::new(a_hi, 0.0), result));
     }
     let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
     let tol = settings.lm.tolerance;
@@ -269,7 +292,7 @@ fn solve_falling(
                 && beyond(az)
             {
                 result.status = SfpeStatus::BeyondStepBound;
-                return Ok(finish(&p, now, Vector2::new(a_hi, 0.0), result));
+                return Ok(finish(Vector2::new(a_hi, 0.0), result));
             }
         } else {
             let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
@@ -300,7 +323,7 @@ fn solve_falling(
     if let Some(root) = root {
         result.iterations = root.iterations;
         result.status = SfpeStatus::OneStep;
-        let mut r = finish(&p, now, root.x, result);
+        let mut r = finish(root.x, result);
         if r.step.post.omega * r.step.post.theta >= 0.0 {
             r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
         }
@@ -322,7 +345,7 @@ fn solve_falling(
         _ if out.x.y.abs() >= az - 1e-9 => SfpeStatus::MomentumUnbalanced,
         _ => SfpeStatus::NoConvergence,
     };
-    let mut r = finish(&p, now, out.x, result);
+    let mut r = finish(out.x, result);
     if r.status == SfpeStatus::OneStep && r.step.post.omega * r.step.post.theta >= 0.0 {
         r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
     }
@@ -336,16 +359,39 @@ fn solve_falling(
     Ok(r)
 }
 
-/// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals.
-fn finish(p: &Problem<'_>, now: &SipState, x: Vector2<f64>, mut result: SfpeResult) -> SfpeResult {
+/// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals. With
+/// `verdict_only` ([`solve_for_verdict`]) only what decides the status and the landing.
+fn finish(
+    p: &Problem<'_>,
+    now: &SipState,
+    x: Vector2<f64>,
+    mut result: SfpeResult,
+    verdict_only: bool,
+) -> SfpeResult {
+    let one_step = result.status == SfpeStatus::OneStep;
+    if verdict_only && !one_step && result.status != SfpeStatus::BeyondStepBound {
+        return result; // a planar-FPE verdict, whatever the step (NoConvergence below too)
+    }
     let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };
+    if verdict_only && !one_step {
+        return result;
+    }
     let (dz, t) = p.flight(pre.theta);
     let tz = now.theta_z + dz;
     let rot = rot_z(tz);
     let landing = rot * imp.new_pivot;
+    if verdict_only {
+        result.step.landing = landing;
+        result.step.step_length = crate::math::hypot(landing.x, landing.y);
+        result.step.post = SipState {
+            theta_z: imp.post.theta_z + tz,
+            ..imp.post
+        };
+        return result;
+    }
     let sip = p.sip;
     let e = sip.upright_energy();
     // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
