@@ -151,9 +151,68 @@ pub fn potential(
 ) -> PotentialStatus {
     let side = Side::of_y_ss(frame.to_saddle(com_xy).y);
     let (cop, h) = legs.of(side);
+    potential_on(side, cop, h, com_xy, mass * gravity)
+}
+
+/// [`potential_on`] for a stream: the usual case (the leg reaches the CoM, finite F and
+/// U) is worked out without a branch and vouched for by one test; anything else takes
+/// [`potential_on`] itself on a cold path — so the result is always exactly its result.
+/// (Branches here cost `SaddleSpace::evaluate` ~14 ns per sample on the Zen 1 we measure,
+/// even when predicted: they split the per-sample block and its registers.)
+#[inline(always)]
+pub(crate) fn potential_streamed(
+    side: Side,
+    cop: Vector2<f64>,
+    h: f64,
+    com_xy: Vector2<f64>,
+    mg: f64,
+) -> PotentialStatus {
+    let r = com_xy - cop;
+    let radicand = h * h - (r.x * r.x + r.y * r.y);
+    // NaN for a radicand ≤ 0, and then the test fails.
+    let h_com = math::sqrt(radicand);
+    let force = r * (mg / h_com);
+    let energy = mg * h_com;
+    // A sum is finite only if every term is (it may overflow for finite terms: then the
+    // cold path decides, exactly).
+    let finite = (radicand + energy + (force.x + force.y)).is_finite();
+    if finite & (radicand > 0.0) {
+        PotentialStatus::Supported(Potential {
+            side,
+            h_com,
+            energy,
+            force,
+        })
+    } else {
+        potential_cold(side, cop, h, com_xy, mg)
+    }
+}
+
+/// [`potential_on`], out of line.
+#[cold]
+#[inline(never)]
+fn potential_cold(
+    side: Side,
+    cop: Vector2<f64>,
+    h: f64,
+    com_xy: Vector2<f64>,
+    mg: f64,
+) -> PotentialStatus {
+    potential_on(side, cop, h, com_xy, mg)
+}
+
+/// [`potential`] once the side is known: its CoP `cop` (m), leg length `h` (m), the CoM
+/// `com_xy` (m) and M g (N). Eq. 2–4.
+#[inline]
+pub(crate) fn potential_on(
+    side: Side,
+    cop: Vector2<f64>,
+    h: f64,
+    com_xy: Vector2<f64>,
+    mg: f64,
+) -> PotentialStatus {
     match leg_height(cop, h, com_xy) {
         LegHeight::Within(h_com) => {
-            let mg = mass * gravity;
             let force = (com_xy - cop) * (mg / h_com);
             let energy = mg * h_com;
             if force.x.is_finite() && force.y.is_finite() && energy.is_finite() {

@@ -5,11 +5,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Quantity, SaddleError, SettingsError, positive};
 use crate::frame::SaddleFrame;
-use crate::potential::{Legs, PotentialStatus, Side, potential};
+use crate::potential::{PotentialStatus, Side, potential_streamed};
 use crate::settings::SaddleSettings;
 use crate::support::{BaseOfSupport, Margin};
 
 mod stability;
+
+#[cfg(test)]
+mod reference;
 
 /// One posture: what [`SaddleSpace::evaluate`] needs per sample (SI, TS frame: x
 /// forward, y left, z up, origin on the ground).
@@ -137,36 +140,47 @@ impl SaddleSpace {
     /// at or below the ground).
     #[inline]
     pub fn evaluate(&self, input: &SaddleInput) -> Result<SaddleState, SaddleError> {
-        positive(input.mass, Quantity::Mass)?;
-        let s = self.stability(input)?;
-        let legs = Legs {
-            left: input.left,
-            right: input.right,
-            h_left: input.h_left,
-            h_right: input.h_right,
+        let s = self.unchecked(input);
+        let mass = input.mass;
+        // The mass joins the quick test (finite through the sum, positive here); a sample
+        // it cannot vouch for takes the documented checks in order, mass first.
+        if !(self.plainly_good(input, &s, mass) & (mass > 0.0))
+            && let Some(e) = Self::mass_error(mass).or_else(|| self.first_error(input))
+        {
+            return Err(e);
+        }
+        let (cop, h) = if s.right {
+            (input.right, input.h_right)
+        } else {
+            (input.left, input.h_left)
         };
-        // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
-        let omega0 = 1.0 / s.inv_omega0;
-        let status = potential(
-            &s.frame,
-            &legs,
-            input.com.xy(),
-            input.mass,
-            self.settings.gravity,
-        );
         Ok(SaddleState {
             frame: s.frame,
             bos: s.bos,
             com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
             com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
             side: s.side,
-            potential: status,
-            omega0,
+            potential: potential_streamed(
+                s.side,
+                cop,
+                h,
+                input.com.xy(),
+                mass * self.settings.gravity,
+            ),
+            // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
+            omega0: 1.0 / s.inv_omega0,
             xcom: s.xcom,
             xcom_ss: s.x_ss,
             com_margin: s.com_margin,
             xcom_margin: s.xcom_margin,
         })
+    }
+
+    /// The mass check of [`SaddleSpace::evaluate`], on the cold path.
+    #[cold]
+    #[inline(never)]
+    fn mass_error(mass: f64) -> Option<SaddleError> {
+        positive(mass, Quantity::Mass).err()
     }
 }
 

@@ -24,11 +24,14 @@ pub(super) struct Stability {
     pub(super) c_ss: Vector2<f64>,
     pub(super) v_ss: Vector2<f64>,
     pub(super) side: Side,
-    pub(super) inv_omega0: f64,
     pub(super) xcom: Vector2<f64>,
     pub(super) x_ss: Vector2<f64>,
     pub(super) com_margin: Margin,
     pub(super) xcom_margin: Margin,
+    /// 1/ω0 on the CoM's side (s).
+    pub(super) inv_omega0: f64,
+    /// Whether the CoM is right of the saddle line (y_SS < 0); `side` as a flag.
+    pub(super) right: bool,
     /// The pendulum lengths l of the left and right side (m), for the checks.
     lengths: (f64, f64),
 }
@@ -44,7 +47,7 @@ impl SaddleSpace {
         let s = self.unchecked(input);
         // Only a small verdict crosses from the cold path, so the hot path's results
         // stay in registers.
-        if self.plainly_good(input, &s) {
+        if self.plainly_good(input, &s, 0.0) {
             return Ok(s);
         }
         match self.first_error(input) {
@@ -55,14 +58,15 @@ impl SaddleSpace {
 
     /// The arithmetic of [`SaddleSpace::stability`], without a check.
     #[inline(always)]
-    fn unchecked(&self, input: &SaddleInput) -> Stability {
+    pub(super) fn unchecked(&self, input: &SaddleInput) -> Stability {
         let (l_left, l_right) = match self.settings.xcom_length {
             XcomLength::SupportLeg => (input.h_left, input.h_right),
             XcomLength::ComHeight => (input.com.z, input.com.z),
             XcomLength::Fixed(l) => (l, l),
         };
         // 1/ω0 = sqrt(l/g) of both sides, ahead of knowing the CoM's side: the XCoM then
-        // does not wait for a root after the CoM is in SS.
+        // does not wait for a root after the CoM is in SS (one root after the side costs
+        // `margins` ~10 ns on the Zen 1 we measure; two ahead cost nothing there).
         let inv_omega0_left = math::sqrt(l_left * self.inv_gravity);
         let inv_omega0_right = math::sqrt(l_right * self.inv_gravity);
         let frame = SaddleFrame::unchecked(input.left, input.right, input.h_left, input.h_right);
@@ -71,7 +75,8 @@ impl SaddleSpace {
         let side = Side::of_y_ss(c_ss.y);
         // `< 0` rather than the side's `≥ 0` (the same choice, NaN aside, which fails the
         // range test): a second select on the side's comparison would be a branch.
-        let inv_omega0 = if c_ss.y < 0.0 {
+        let right = c_ss.y < 0.0;
+        let inv_omega0 = if right {
             inv_omega0_right
         } else {
             inv_omega0_left
@@ -87,11 +92,12 @@ impl SaddleSpace {
             c_ss,
             v_ss,
             side,
-            inv_omega0,
             xcom: frame.to_task(x_ss),
             x_ss,
             com_margin,
             xcom_margin,
+            inv_omega0,
+            right,
             lengths: (l_left, l_right),
         }
     }
@@ -101,20 +107,23 @@ impl SaddleSpace {
     /// takes [`SaddleSpace::first_error`], which finds none.
     ///
     /// A sum is finite only if every term is. The terms: c_ss, x_ss and the XCoM in TS
-    /// (the range check), and the CoM height and vertical velocity, which nothing else
-    /// reads. The other finiteness checks follow: a non-finite CoP, leg length, D, t or
-    /// s0 makes the axes or s0 non-finite, and then c_ss (a unit-axis component times
-    /// ±∞ is ±∞ or NaN); a non-finite horizontal CoM or velocity reaches c_ss or x_ss.
+    /// (the range check), D (finite CoPs far apart can overflow it to +∞, and then the
+    /// axes d/D are 0, not NaN), the CoM height and vertical velocity, which nothing else
+    /// reads, and `extra` (the mass, for `evaluate`). The other finiteness checks follow:
+    /// a non-finite CoP, leg length, t or s0 makes the axes or s0 non-finite, and then
+    /// c_ss (a unit-axis component times ±∞ is ±∞ or NaN); a non-finite horizontal CoM or
+    /// velocity reaches c_ss or x_ss.
     /// Both sides' pendulum lengths are tested where the checks ask for the CoM's side
     /// only: they are the two leg lengths (tested anyway), or one and the same l. And
     /// D ≥ ε implies D > 0 (ε > 0 is validated).
     #[inline(always)]
-    fn plainly_good(&self, input: &SaddleInput, s: &Stability) -> bool {
+    pub(super) fn plainly_good(&self, input: &SaddleInput, s: &Stability, extra: f64) -> bool {
         let (l_left, l_right) = s.lengths;
         // A shallow tree, not a serial chain: the sample's branch resolves when the sum
         // is ready, and nothing after it can retire before.
         let sum = ((s.c_ss.x + s.c_ss.y) + (s.x_ss.x + s.x_ss.y))
-            + ((s.xcom.x + s.xcom.y) + (input.com.z + input.com_velocity.z));
+            + ((s.xcom.x + s.xcom.y) + (input.com.z + input.com_velocity.z))
+            + (s.frame.cop_distance + extra);
         let shortest = min(min(input.h_left, input.h_right), min(l_left, l_right));
         sum.is_finite()
             & (shortest > 0.0)
@@ -125,7 +134,7 @@ impl SaddleSpace {
     /// only, and good ones [`SaddleSpace::plainly_good`] could not vouch for).
     #[cold]
     #[inline(never)]
-    fn first_error(&self, input: &SaddleInput) -> Option<SaddleError> {
+    pub(super) fn first_error(&self, input: &SaddleInput) -> Option<SaddleError> {
         let s = self.unchecked(input);
         let checks = || {
             finite3(&input.com, Quantity::ComPosition)?;

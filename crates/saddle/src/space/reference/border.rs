@@ -1,0 +1,148 @@
+//! The BoS border search of eq. 9 as it was (commit 6fd74dc), frozen for the oracle.
+
+use nalgebra::Vector2;
+
+use crate::support::BaseOfSupport;
+
+/// The border pieces of a BoS, computed once per posture.
+pub(super) struct Border {
+    /// Left half (y_SS ≥ 0), right half (y_SS < 0).
+    halves: [Half; 2],
+    /// The stretch lo ≤ |x| ≤ hi of y = 0 where one half sticks out past the other (m);
+    /// lo = +∞ when the halves are equally wide (no stretch).
+    lo: f64,
+    hi: f64,
+}
+
+/// One half of the BoS on x ≥ 0: the arc from its apex (0, ±r) to its rim end (w, rim)
+/// and, when r > d_h, the side segment x = d_h between y = 0 and the rim.
+#[derive(Clone, Copy)]
+struct Half {
+    /// Radius r (m).
+    r: f64,
+    /// Half-width at the rim, min(r, d_h) (m).
+    w: f64,
+    /// x of the side segment: d_h when r > d_h, else +∞ (no side segment) (m).
+    side_x: f64,
+    /// The side segment's y range (m): [0, rim] on the left, [rim, 0] on the right.
+    side_lo: f64,
+    side_hi: f64,
+}
+
+impl Half {
+    /// The half of radius r (m), r² given too (m²): see [`Border::with_squares`].
+    #[inline(always)]
+    fn new(r: f64, r2: f64, sign: f64, dh: f64) -> Self {
+        let w = if r < dh { r } else { dh };
+        // r² − w² with w = min(r, d_h), written so that no second select hangs on r < d_h:
+        // r² − d_h² where r ≥ d_h, else 0 (the same numbers; a NaN passes through).
+        let e = r2 - dh * dh;
+        let rim = libm::sqrt(if e < 0.0 { 0.0 } else { e }) * sign;
+        let (side_lo, side_hi) = if sign > 0.0 { (0.0, rim) } else { (rim, 0.0) };
+        Self {
+            r,
+            w,
+            side_x: if r > dh { dh } else { f64::INFINITY },
+            side_lo,
+            side_hi,
+        }
+    }
+}
+
+impl Border {
+    /// [`Border::of`] with r_L², r_R² (m²) given: the per-sample path has them from D²
+    /// and t without waiting for the root D (then the rims' roots run alongside it).
+    #[inline(always)]
+    pub(super) fn with_squares(b: &BaseOfSupport, r2_left: f64, r2_right: f64) -> Self {
+        let dh = b.heel_to_cop;
+        let (l, r) = (
+            Half::new(b.r_left, r2_left, 1.0, dh),
+            Half::new(b.r_right, r2_right, -1.0, dh),
+        );
+        let lo = if l.w < r.w { l.w } else { r.w };
+        let hi = if l.w > r.w { l.w } else { r.w };
+        // No stretch when the widths agree: lo = +∞ puts it at +∞ (clamp(x, ∞, hi) = ∞).
+        let lo = if hi > lo { lo } else { f64::INFINITY };
+        Self {
+            halves: [l, r],
+            lo,
+            hi,
+        }
+    }
+
+    /// Nearest point of the border and its (unsigned) distance (m).
+    ///
+    /// The border is symmetric in x_SS, so the search runs on q = (|x|, y) and the sign
+    /// is put back at the end. Only the half on q's side of y = 0 needs searching: for
+    /// q.y ≥ 0, every point of the lower pieces is at least as far as their top end
+    /// (w_R, 0) (the lower arc's nearest point to an upper q is an end of it, and a side
+    /// segment's is its top), and (w_R, 0) lies on the stretch or on the upper half's
+    /// end. The brute-force property test checks it.
+    ///
+    /// Candidates, first minimum wins: the arc (q's radial projection r·q/|q| when it
+    /// falls on the arc; the apex for q = 0, where every arc point is at distance r),
+    /// the side segment, the stretch. When the projection misses the arc, the arc's
+    /// nearest point is its rim end (w, rim) — but then r·q.x > w·|q| ≥ w·q.x, so
+    /// r > d_h = w, and the rim end is the top of the side segment, whose clamped
+    /// candidate is never farther (a tie is the same point). So the rim end need not be
+    /// a candidate, the best of side and stretch does not depend on |q|, and its root
+    /// runs alongside the root of |q|² instead of after it: the roots are what this
+    /// costs (≈ 40 cycles of latency each on the machines we measure).
+    #[inline(always)]
+    pub(super) fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
+        let (qx, qy) = (p.x.abs(), p.y);
+        let h = &self.halves[usize::from(qy < 0.0)];
+
+        // The side segment and the stretch of y = 0, each at +∞ when absent; the first
+        // of the two wins a tie.
+        let side_y = clamp(qy, h.side_lo, h.side_hi);
+        let side_d2 = (qx - h.side_x) * (qx - h.side_x) + (qy - side_y) * (qy - side_y);
+        let stretch_x = clamp(qx, self.lo, self.hi);
+        let stretch_d2 = (qx - stretch_x) * (qx - stretch_x) + qy * qy;
+        let pieces = if stretch_d2 < side_d2 { 3 } else { 2 };
+        let pieces_d2 = if stretch_d2 < side_d2 {
+            stretch_d2
+        } else {
+            side_d2
+        };
+
+        // The arc, at distance |n − r| (= sqrt((n − r)²) exactly) when the projection
+        // falls on it (r·q.x ≤ w·|q|), else out of the running (+∞). A NaN fails the
+        // test and propagates.
+        let n = libm::sqrt(qx * qx + qy * qy);
+        let arc_d2 = (n - h.r) * (n - h.r);
+        let arc_d2 = if h.r * qx <= h.w * n {
+            arc_d2
+        } else {
+            f64::INFINITY
+        };
+        // q = 0: the point is the apex (0, r) — q is then on the left half. Projecting
+        // the direction (0, 1) instead of q gives it without a select on the point:
+        // dir_y − q.y is 1 at q = 0 and exactly 0 elsewhere.
+        let dir_y = if n == 0.0 { 1.0 } else { qy };
+        let k = h.r / (n + (dir_y - qy));
+
+        // [x, y, distance] per candidate, fetched by index: selecting three values on
+        // one comparison would compile to a branch. The arc's distance is |n − r|, or
+        // +∞ when it is out (arc_d2 − (n − r)² is then +∞, else exactly 0).
+        let arc_dist = (n - h.r).abs() + (arc_d2 - (n - h.r) * (n - h.r));
+        let pieces_dist = libm::sqrt(pieces_d2);
+        let candidates = [
+            [qx * k, dir_y * k, arc_dist],
+            [0.0, 0.0, 0.0],
+            [h.side_x, side_y, pieces_dist],
+            [stretch_x, 0.0, pieces_dist],
+        ];
+        let i = if pieces_d2 < arc_d2 { pieces } else { 0 };
+        let [x, y, distance] = candidates[i & 3];
+        let x = if p.x < 0.0 { -x } else { x };
+        (Vector2::new(x, y), distance)
+    }
+}
+
+/// `x` limited to [lo, hi] (lo ≤ hi); a NaN maps to `lo` (`f64::clamp` passes NaN on).
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let below_hi = if x < hi { x } else { hi };
+    if x > lo { below_hi } else { lo }
+}
