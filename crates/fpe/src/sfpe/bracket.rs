@@ -1,8 +1,7 @@
 //! The cold start along α at α_z = 0: eq. 27 bracketed on [2θ₀, α_lim] and narrowed by
 //! Illinois steps — the same iterates as [`crate::fpe2d`]'s `illinois` (so the LM
 //! fallback starts where it always did), keeping the whole residual vectors of the last
-//! two points for the Newton–Broyden start. Resumable: the caller may try Newton after
-//! a few steps and take the rest only when that fails.
+//! two points for the Newton–Broyden start.
 
 use nalgebra::Vector2;
 
@@ -14,7 +13,7 @@ pub(super) struct Illinois {
     fhi: f64,
     side: i8,
     /// Steps taken.
-    pub(super) steps: u32,
+    steps: u32,
     /// Set once r.x = 0 was hit or the bracket shrank to round-off.
     done: Option<f64>,
     /// The last evaluated point (α, r(α, 0)).

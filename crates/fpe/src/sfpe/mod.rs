@@ -36,9 +36,10 @@ const WARM_RESIDUAL: f64 = 0.05;
 const WARM_BUDGET: u32 = 6;
 /// … and from the cold start, before the LM runs.
 const COLD_BUDGET: u32 = 8;
-/// Illinois steps along α before the first cold Newton–Broyden try …
-const EARLY_ILLINOIS: u32 = 6;
-/// … and in all before the LM (its start, as sessions 1–2).
+/// Illinois steps along α before the cold Newton–Broyden start (and the LM's start, as
+/// sessions 1–2). Fewer (4–5) would save ≈ 0.3k instructions a call, but Newton then
+/// lands on the other root of a two-root state more often (223 of 50k random states
+/// moved ≥ 1 mm against 38) and agrees less often with the reference's root.
 const ILLINOIS: u32 = 6;
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
@@ -296,24 +297,14 @@ fn solve_falling(
             }
         } else {
             let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
-            let newton_from = |b: &bracket::Illinois| {
+            b.run(r1, ILLINOIS);
+            if fast {
                 let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
                 let x = Vector2::new(a1, 0.0);
                 let col0 = (r1v - r2v) / (a1 - a2);
                 let col1 = newton::fd_column(res, &x, &r1v, 1, fd, az);
                 let j = Matrix2::from_columns(&[col0, col1]);
-                newton::newton(res, x, r1v, j, &search(COLD_BUDGET))
-            };
-            if fast {
-                b.run(r1, EARLY_ILLINOIS);
-                root = newton_from(&b);
-            }
-            if root.is_none() {
-                let tried = fast.then_some(b.steps);
-                b.run(r1, ILLINOIS);
-                if tried.is_some_and(|n| n < b.steps) {
-                    root = newton_from(&b);
-                }
+                root = newton::newton(res, x, r1v, j, &search(COLD_BUDGET));
             }
             if !turning {
                 a0 = b.estimate();
