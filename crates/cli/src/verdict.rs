@@ -14,7 +14,7 @@
 mod cdr;
 pub(crate) mod json;
 
-pub use cdr::{VERDICT_ROS2MSG, decode_cdr, encode_cdr, encode_verdict_cdr};
+pub use cdr::{VERDICT_ROS2MSG, append_verdict_cdr, decode_cdr, encode_cdr, encode_verdict_cdr};
 pub use json::write_json;
 
 use std::borrow::Cow;

@@ -12,11 +12,10 @@ use poise::{GaitEvent, Sample, Subject, Verdict};
 use super::engine::Sink;
 use super::scene::{self, SceneWriter};
 use super::summary::Summary;
-use crate::cdr::CdrWriter;
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
 use crate::schema::{self, GaitEventMsg, Time};
 use crate::verdict::{
-    VerdictEncoding, VerdictMsg, class_name, encode_verdict_cdr, phase_name, write_json,
+    VerdictEncoding, VerdictMsg, append_verdict_cdr, class_name, phase_name, write_json,
     write_reason,
 };
 
@@ -37,7 +36,8 @@ pub struct OutputSettings {
     /// Chunk compression. Default LZ4 (~220 MB per 10⁶ CDR verdicts with the 30 Hz
     /// scene; zstd ~115 MB and slower; none ~530 MB and faster).
     pub compression: Compression,
-    /// Compression level, 0 for the library's default (LZ4 ignores it below 3).
+    /// Compression level: 0 for the default (zstd's own; LZ4's fast mode at acceleration
+    /// 4); zstd 1–22; LZ4 1–2 acceleration 1, 3–12 LZ4 HC.
     pub compression_level: u32,
     /// Verdict encoding. Default CDR (`poise/msg/Verdict`).
     pub verdict_encoding: VerdictEncoding,
@@ -109,7 +109,6 @@ capture_margin,zmp_x,zmp_y,zmp_margin,cop_x,cop_y,cop_margin,mos_ml_left,mos_ml_
 #[derive(Default)]
 struct Buffers {
     bytes: Vec<u8>,
-    cdr: CdrWriter,
     reason: String,
     scene: SceneWriter,
 }
@@ -252,8 +251,9 @@ impl Sink for Outputs {
         if let Some(m) = self.mcap.as_mut() {
             match m.encoding {
                 VerdictEncoding::Cdr => {
-                    encode_verdict_cdr(log_ns, source, v, sample, reason, &mut b.cdr);
-                    m.out.write(m.verdict, log_ns, b.cdr.bytes())?;
+                    m.out.write_with(m.verdict, log_ns, |out| {
+                        append_verdict_cdr(log_ns, source, v, sample, reason, out);
+                    })?;
                 }
                 VerdictEncoding::Json => {
                     let msg = VerdictMsg::new(log_ns, source, v, sample, Some(reason));
@@ -266,10 +266,11 @@ impl Sink for Outputs {
                 && log_ns >= m.next_scene_ns
             {
                 m.next_scene_ns = log_ns.saturating_add(m.scene_period_ns);
-                b.bytes.clear();
-                b.scene
-                    .write(log_ns, v, sample, &self.subject, &mut b.bytes)?;
-                m.out.write(ch, log_ns, &b.bytes)?;
+                let mut scene = Ok(());
+                m.out.write_with(ch, log_ns, |out| {
+                    scene = b.scene.write(log_ns, v, sample, &self.subject, out);
+                })?;
+                scene?;
             }
         }
         if let Some((_, w)) = self.csv.as_mut() {

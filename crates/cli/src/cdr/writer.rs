@@ -81,6 +81,13 @@ impl CdrWriter {
         self.f64(v[0]).f64(v[1]).f64(v[2])
     }
 
+    /// The buffer, emptied, for an encoder that writes the whole message itself
+    /// (header included).
+    pub fn clear(&mut self) -> &mut Vec<u8> {
+        self.buf.clear();
+        &mut self.buf
+    }
+
     /// The message so far.
     #[must_use]
     pub fn bytes(&self) -> &[u8] {

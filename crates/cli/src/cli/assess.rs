@@ -51,7 +51,9 @@ pub struct AssessArgs {
     /// lz4 ~220 MB; zstd ~115 MB, ~1.5x the CPU time of lz4; none ~530 MB, ~0.7x.
     #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
-    /// Compression level (0: the library's default; zstd 1-22, lz4 3-12 = high-compression mode).
+    /// Compression level (0: the default, for lz4 its fast mode at acceleration 4; zstd 1-22;
+    /// lz4 1-2 = acceleration 1, ~3% smaller and ~1.3x the compression time; lz4 3-12 =
+    /// high-compression mode).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub compression_level: u32,
     /// No progress bar and no summary table.

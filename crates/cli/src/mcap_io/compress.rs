@@ -7,6 +7,12 @@ use std::io;
 
 use super::write::Compression;
 
+/// LZ4 acceleration of the default level: on verdict chunks (CDR verdicts and the 30 Hz
+/// scene) it compresses ~1.3x faster than acceleration 1 for ~3 % more bytes (ratio
+/// 2.37 against 2.44; `lz4 -b1 --fast=4` on a 53 MB uncompressed verdict file: 863 MB/s
+/// against 655 MB/s). The blocks are ordinary LZ4 blocks: every decoder reads them.
+pub(super) const LZ4_ACCELERATION: i32 = 4;
+
 /// Largest LZ4 frame block (block-size code 7), bytes.
 const LZ4_BLOCK_MAX: usize = 4 << 20;
 
@@ -71,14 +77,18 @@ impl std::fmt::Debug for ChunkCompressor {
 }
 
 impl ChunkCompressor {
-    /// `level`: 0 for the codec's default; zstd 1–22; LZ4 3–12 selects LZ4 HC.
+    /// `level`: 0 for the default (zstd's; for LZ4 the fast mode at acceleration
+    /// [`LZ4_ACCELERATION`]); zstd 1–22; LZ4 1–2 the fast mode at acceleration 1 (liblz4's
+    /// default), 3–12 LZ4 HC.
     pub(super) fn new(compression: Compression, level: u32) -> io::Result<Self> {
         let level = i32::try_from(level).unwrap_or(i32::MAX);
         let codec = match compression {
             Compression::None => Codec::None,
-            Compression::Lz4 => Codec::Lz4(
-                (level >= 3).then_some(lz4::block::CompressionMode::HIGHCOMPRESSION(level)),
-            ),
+            Compression::Lz4 => Codec::Lz4(match level {
+                0 => Some(lz4::block::CompressionMode::FAST(LZ4_ACCELERATION)),
+                1 | 2 => None,
+                _ => Some(lz4::block::CompressionMode::HIGHCOMPRESSION(level)),
+            }),
             Compression::Zstd => Codec::Zstd(Box::new(zstd::bulk::Compressor::new(level)?)),
         };
         Ok(Self {
@@ -181,6 +191,7 @@ mod tests {
         }
         for (records, level) in [
             (sample_records(), 0),
+            (sample_records(), 1),
             (sample_records(), 9),
             (noise, 0),
             (Vec::new(), 0),

@@ -66,22 +66,33 @@ pub(super) fn end(b: &mut [u8], body: usize) {
     }
 }
 
-/// A message record: its header fields, then `data`.
-pub(super) fn message(
+/// A message record's header fields, its length counting `data_len` bytes of data to
+/// follow.
+pub(super) fn message_head(
     b: &mut Vec<u8>,
     channel: u16,
     sequence: u32,
     log_ns: u64,
     publish_ns: u64,
-    data: &[u8],
+    data_len: usize,
 ) {
-    b.push(op::MESSAGE);
-    put_u64(b, (MESSAGE_HEAD - 9 + data.len()) as u64);
-    put_u16(b, channel);
-    put_u32(b, sequence);
-    put_u64(b, log_ns);
-    put_u64(b, publish_ns);
-    b.extend_from_slice(data);
+    let mut head = [0u8; MESSAGE_HEAD];
+    head[0] = op::MESSAGE;
+    head[1..9].copy_from_slice(&((MESSAGE_HEAD - 9 + data_len) as u64).to_le_bytes());
+    head[9..11].copy_from_slice(&channel.to_le_bytes());
+    head[11..15].copy_from_slice(&sequence.to_le_bytes());
+    head[15..23].copy_from_slice(&log_ns.to_le_bytes());
+    head[23..31].copy_from_slice(&publish_ns.to_le_bytes());
+    b.extend_from_slice(&head);
+}
+
+/// Sets the length of the message record at `at` (from [`message_head`]) to the bytes
+/// that follow it in `b`.
+pub(super) fn patch_message_len(b: &mut [u8], at: usize) {
+    let len = (b.len() - at - 9) as u64;
+    if let Some(slot) = b.get_mut(at + 1..at + 9) {
+        slot.copy_from_slice(&len.to_le_bytes());
+    }
 }
 
 /// A schema record.

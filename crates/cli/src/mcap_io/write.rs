@@ -168,6 +168,21 @@ impl McapOut {
             .with_context(|| format!("cannot write {}", self.file.tmp.display()))
     }
 
+    /// [`McapOut::write`] of the bytes `encode` appends (straight into the open chunk).
+    ///
+    /// # Errors
+    /// As [`McapWriter::write_with`].
+    pub fn write_with(
+        &mut self,
+        channel_id: u16,
+        log_time_ns: u64,
+        encode: impl FnOnce(&mut Vec<u8>),
+    ) -> anyhow::Result<()> {
+        self.writer
+            .write_with(channel_id, log_time_ns, log_time_ns, encode)
+            .with_context(|| format!("cannot write {}", self.file.tmp.display()))
+    }
+
     /// Adds a metadata record.
     ///
     /// # Errors

@@ -176,6 +176,26 @@ impl<W: Write> McapWriter<W> {
         publish_ns: u64,
         data: &[u8],
     ) -> io::Result<()> {
+        if data.len() > MESSAGE_LIMIT {
+            return Err(over_limit());
+        }
+        self.write_with(channel, log_ns, publish_ns, |b| b.extend_from_slice(data))
+    }
+
+    /// [`McapWriter::write`] of the bytes `encode` appends to the buffer it is given (the
+    /// open chunk itself: a message encoded this way is not copied). `encode` must only
+    /// append.
+    ///
+    /// # Errors
+    /// An unknown channel, data over 1 GiB (the message is then dropped), or a failed
+    /// write of a full chunk.
+    pub fn write_with(
+        &mut self,
+        channel: u16,
+        log_ns: u64,
+        publish_ns: u64,
+        encode: impl FnOnce(&mut Vec<u8>),
+    ) -> io::Result<()> {
         let Some(state) = self
             .state
             .get_mut(usize::from(channel))
@@ -186,23 +206,20 @@ impl<W: Write> McapWriter<W> {
                 format!("message on unknown channel {channel}"),
             ));
         };
-        if data.len() > MESSAGE_LIMIT {
-            return Err(io::Error::new(
-                io::ErrorKind::InvalidInput,
-                "message over 1 GiB",
-            ));
+        let at = self.chunk.len();
+        let sequence = state.sequence.wrapping_add(1);
+        rec::message_head(&mut self.chunk, channel, sequence, log_ns, publish_ns, 0);
+        encode(&mut self.chunk);
+        if self.chunk.len() < at + MESSAGE_HEAD
+            || self.chunk.len() - at - MESSAGE_HEAD > MESSAGE_LIMIT
+        {
+            self.chunk.truncate(at);
+            return Err(over_limit());
         }
-        state.sequence = state.sequence.wrapping_add(1);
+        rec::patch_message_len(&mut self.chunk, at);
+        state.sequence = sequence;
         state.count += 1;
-        state.index.push((log_ns, self.chunk.len() as u64));
-        rec::message(
-            &mut self.chunk,
-            channel,
-            state.sequence,
-            log_ns,
-            publish_ns,
-            data,
-        );
+        state.index.push((log_ns, at as u64));
         self.chunk_start_ns = self.chunk_start_ns.min(log_ns);
         self.chunk_end_ns = self.chunk_end_ns.max(log_ns);
         self.messages += 1;
@@ -420,6 +437,10 @@ impl<W: Write> McapWriter<W> {
         rec::patch_u32(b, map);
         rec::end(b, at);
     }
+}
+
+fn over_limit() -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, "message over 1 GiB")
 }
 
 fn too_many(what: &str) -> io::Error {

@@ -125,8 +125,8 @@ pub fn encode_cdr(m: &VerdictMsg<'_>, w: &mut CdrWriter) {
 }
 
 /// [`encode_cdr`] of `VerdictMsg::new(log_ns, source, v, sample, Some(reason))`, the same
-/// bytes, straight from the verdict (the per-sample path of `poise assess`: no
-/// intermediate message with its `Option`s).
+/// bytes, straight from the verdict (no intermediate message with its `Option`s), into
+/// `w` (cleared first). See [`append_verdict_cdr`].
 pub fn encode_verdict_cdr(
     log_ns: u64,
     source: &str,
@@ -135,14 +135,67 @@ pub fn encode_verdict_cdr(
     reason: &str,
     w: &mut CdrWriter,
 ) {
+    let buf = w.clear();
+    append_verdict_cdr(log_ns, source, v, sample, reason, buf);
+}
+
+/// Copies `bytes` to `m[at..]` (sized by the caller) and returns the offset after them.
+fn put(m: &mut [u8], at: usize, bytes: &[u8]) -> usize {
+    let end = at + bytes.len();
+    if let Some(slot) = m.get_mut(at..end) {
+        slot.copy_from_slice(bytes);
+    }
+    end
+}
+
+/// The `poise/msg/Verdict` CDR message of [`encode_verdict_cdr`], appended to `out` as
+/// it stands (the message's alignment counts from where it starts): the per-sample path
+/// of `poise assess`, which encodes straight into the MCAP chunk. The layout is worked
+/// out first, the message's bytes are added zeroed in one step (the padding is then
+/// already in place) and each field is stored at its offset.
+pub fn append_verdict_cdr(
+    log_ns: u64,
+    source: &str,
+    v: &Verdict,
+    sample: Option<&Sample>,
+    reason: &str,
+    out: &mut Vec<u8>,
+) {
+    let strings = [
+        source,
+        super::class_name(v.class),
+        reason,
+        super::phase_name(v.phase),
+    ];
+    // Offsets from the message start; the CDR body (what alignment counts) begins after
+    // the 4-byte encapsulation header, so 4-alignment of body and message coincide and
+    // 8-alignment of the body is 4 mod 8 of the message.
+    let mut end: usize = 4 + 8; // header, timestamp
+    for s in strings {
+        end = end.next_multiple_of(4) + 4 + s.len() + 1;
+    }
+    let numbers = (end - 4).next_multiple_of(8) + 4;
+    // 36 float64, then (4-aligned after them) the uint32 and the bool.
+    let total = numbers + 36 * 8 + 4 + 1;
+    let start = out.len();
+    out.resize(start + total, 0);
+    let Some(m) = out.get_mut(start..) else {
+        return;
+    };
     let t = Time::from_nanos(log_ns);
-    let w = w.start();
-    w.i32(i32::try_from(t.sec).unwrap_or(i32::MAX))
-        .u32(t.nsec)
-        .string(source)
-        .string(super::class_name(v.class))
-        .string(reason)
-        .string(super::phase_name(v.phase));
+    let mut at = put(m, 0, &[0, 1, 0, 0]);
+    at = put(
+        m,
+        at,
+        &i32::try_from(t.sec).unwrap_or(i32::MAX).to_le_bytes(),
+    );
+    at = put(m, at, &t.nsec.to_le_bytes());
+    for s in strings {
+        at = at.next_multiple_of(4);
+        let len = u32::try_from(s.len() + 1).unwrap_or(u32::MAX);
+        at = put(m, at, &len.to_le_bytes());
+        at = put(m, at, s.as_bytes()) + 1; // the NUL is already there
+    }
     // Not computed (non-finite) is NaN, as `encode_cdr` writes a `None`.
     let n = |x: f64| if x.is_finite() { x } else { f64::NAN };
     let (com, feet) = match sample {
@@ -157,46 +210,51 @@ pub fn encode_verdict_cdr(
         ),
         None => ([f64::NAN; 3], [f64::NAN; 4]),
     };
-    w.f64s(&[
-        n(com[0]),
-        n(com[1]),
-        n(com[2]),
-        n(feet[0]),
-        n(feet[1]),
-        n(feet[2]),
-        n(feet[3]),
-        n(v.saddle_point[0]),
-        n(v.saddle_point[1]),
-        n(v.saddle_heading),
-        n(v.cop_distance),
-        n(v.com_ss[0]),
-        n(v.com_ss[1]),
-        n(v.xcom[0]),
-        n(v.xcom[1]),
-        n(v.xcom_ss[0]),
-        n(v.xcom_ss[1]),
-        n(v.omega0),
-        n(v.potential_energy),
-        n(v.com_margin),
-        n(v.xcom_margin),
-        n(v.mos_ml[0]),
-        n(v.mos_ml[1]),
-        n(v.zmp[0]),
-        n(v.zmp[1]),
-        n(v.zmp_margin),
-        n(v.cop[0]),
-        n(v.cop[1]),
-        n(v.cop_margin),
-        n(v.capture_margin),
-        n(v.step_length_required),
-        n(v.step_target[0]),
-        n(v.step_target[1]),
-        n(v.swing_landing[0]),
-        n(v.swing_landing[1]),
-        n(v.landing_margin),
-    ])
-    .u32(v.substitutions.0)
-    .bool(v.swing_clamped);
+    let values = [
+        com[0],
+        com[1],
+        com[2],
+        feet[0],
+        feet[1],
+        feet[2],
+        feet[3],
+        v.saddle_point[0],
+        v.saddle_point[1],
+        v.saddle_heading,
+        v.cop_distance,
+        v.com_ss[0],
+        v.com_ss[1],
+        v.xcom[0],
+        v.xcom[1],
+        v.xcom_ss[0],
+        v.xcom_ss[1],
+        v.omega0,
+        v.potential_energy,
+        v.com_margin,
+        v.xcom_margin,
+        v.mos_ml[0],
+        v.mos_ml[1],
+        v.zmp[0],
+        v.zmp[1],
+        v.zmp_margin,
+        v.cop[0],
+        v.cop[1],
+        v.cop_margin,
+        v.capture_margin,
+        v.step_length_required,
+        v.step_target[0],
+        v.step_target[1],
+        v.swing_landing[0],
+        v.swing_landing[1],
+        v.landing_margin,
+    ];
+    if let Some(block) = m.get_mut(numbers..numbers + 36 * 8) {
+        for (b, x) in block.chunks_exact_mut(8).zip(values) {
+            b.copy_from_slice(&n(x).to_le_bytes());
+        }
+    }
+    let at = put(m, numbers + 36 * 8, &v.substitutions.0.to_le_bytes());
+    put(m, at, &[u8::from(v.swing_clamped)]);
 }
 
 /// Decodes a `poise/msg/Verdict` CDR message (either byte order), borrowing its strings.

@@ -186,6 +186,13 @@ fn direct_cdr_encoding_is_the_message_encoding() {
                 &mut via,
             );
             assert_eq!(direct.bytes(), via.bytes(), "sample {i}");
+            // Appended behind other bytes (as into an MCAP chunk): the same message, its
+            // alignment counted from its own start.
+            let mut chunk = vec![0xAA; (i % 13) as usize];
+            let before = chunk.clone();
+            super::append_verdict_cdr(ns, "/body", &v, sample, &reason, &mut chunk);
+            assert_eq!(chunk.get(..before.len()), Some(before.as_slice()));
+            assert_eq!(chunk.get(before.len()..), Some(via.bytes()), "sample {i}");
         }
     }
 }

@@ -1,5 +1,9 @@
 //! The scene update as JSON, written by hand: the bytes serde_json writes for the same
 //! structs (checked in the tests), at a fraction of the cost, without allocating.
+//!
+//! Every scene number is a multiple of 0.1 mm (coordinates are rounded to it, sizes and
+//! colours are short literals), so it is written as a fixed-point integer instead of by
+//! the shortest-digits search: the same text, a few times cheaper.
 
 use super::{Entity, LinePrim, Pose, Rgba, SceneUpdate, SpherePrim, Xyz};
 use crate::schema::Time;
@@ -28,37 +32,48 @@ fn time(j: &mut Json<'_>, t: Time) {
 
 fn xyz(j: &mut Json<'_>, p: Xyz) {
     j.raw(b"{\"x\":");
-    j.num(Some(p.x));
+    num(j, p.x);
     j.raw(b",\"y\":");
-    j.num(Some(p.y));
-    j.raw(b",\"z\":");
-    j.num(Some(p.z));
-    j.raw(b"}");
+    num(j, p.y);
+    if p.z.to_bits() == 0 {
+        // On the ground: most points of a scene.
+        j.raw(b",\"z\":0.0}");
+    } else {
+        j.raw(b",\"z\":");
+        num(j, p.z);
+        j.raw(b"}");
+    }
 }
 
 fn pose(j: &mut Json<'_>, p: Pose) {
     j.raw(b"{\"position\":");
     xyz(j, p.position);
+    let o = p.orientation;
+    if [o.x, o.y, o.z].iter().all(|c| c.to_bits() == 0) && o.w == 1.0 {
+        // The identity: every pose of a scene.
+        j.raw(b",\"orientation\":{\"x\":0.0,\"y\":0.0,\"z\":0.0,\"w\":1.0}}");
+        return;
+    }
     j.raw(b",\"orientation\":{\"x\":");
-    j.num(Some(p.orientation.x));
+    num(j, p.orientation.x);
     j.raw(b",\"y\":");
-    j.num(Some(p.orientation.y));
+    num(j, p.orientation.y);
     j.raw(b",\"z\":");
-    j.num(Some(p.orientation.z));
+    num(j, p.orientation.z);
     j.raw(b",\"w\":");
-    j.num(Some(p.orientation.w));
+    num(j, p.orientation.w);
     j.raw(b"}}");
 }
 
 fn color(j: &mut Json<'_>, c: Rgba) {
     j.raw(b"{\"r\":");
-    j.num(Some(c.r));
+    num(j, c.r);
     j.raw(b",\"g\":");
-    j.num(Some(c.g));
+    num(j, c.g);
     j.raw(b",\"b\":");
-    j.num(Some(c.b));
+    num(j, c.b);
     j.raw(b",\"a\":");
-    j.num(Some(c.a));
+    num(j, c.a);
     j.raw(b"}");
 }
 
@@ -78,7 +93,7 @@ fn line(j: &mut Json<'_>, l: &LinePrim<'_>) {
     j.raw(b",\"pose\":");
     pose(j, l.pose);
     j.raw(b",\"thickness\":");
-    j.num(Some(l.thickness));
+    num(j, l.thickness);
     j.raw(if l.scale_invariant {
         b",\"scale_invariant\":true,\"points\":["
     } else {
@@ -134,4 +149,78 @@ fn entity(j: &mut Json<'_>, e: &Entity<'_>) {
         line(j, l);
     }
     j.raw(b"]}");
+}
+
+/// Two-digit strings "00" … "99".
+const PAIRS: [[u8; 2]; 100] = {
+    let mut t = [[0u8; 2]; 100];
+    let mut i = 0;
+    while i < 100 {
+        t[i] = [b'0' + (i / 10) as u8, b'0' + (i % 10) as u8];
+        i += 1;
+    }
+    t
+};
+
+/// 2⁵²·1.5: adding and subtracting it rounds a double of magnitude < 2⁵¹ to an integer.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+/// Writes `x` as serde_json does (shortest round-trip digits). Multiples of 10⁻⁴ below
+/// 10¹¹ in magnitude (every coordinate, size and colour of a scene) take the fixed-point
+/// path: k = 10⁴·x rounded is exact there, `k / 10⁴ == x` proves x is the double nearest
+/// to the decimal k·10⁻⁴, and a decimal of at most 15 significant digits is the unique
+/// shortest text of its nearest double, so writing k's digits with the point four places
+/// in, trailing zeros trimmed (but one kept after the point), is that same text. Any
+/// other x (the check fails) goes through the shortest-digits search.
+pub(super) fn num(j: &mut Json<'_>, x: f64) {
+    let t = x * 1e4;
+    let k = (t + ROUNDER) - ROUNDER;
+    if !(k.abs() < 1e15 && k / 1e4 == x) {
+        j.num(Some(x));
+        return;
+    }
+    // Exact: |k| < 10¹⁵ < 2⁶³.
+    let n = (k as i64).unsigned_abs();
+    let (int, frac) = (n / 10_000, (n % 10_000) as usize);
+    // Built left-aligned in a fixed-size buffer and appended whole, then cut to length:
+    // a fixed-size copy, no call into memcpy. Sign, integer digits, point, fraction
+    // digits with the trailing zeros dropped (one kept: "1.0").
+    let mut text = [0u8; 24];
+    let neg = usize::from(x.is_sign_negative());
+    text[0] = b'-';
+    let int_digits = match int {
+        0..10 => 1,
+        10..100 => 2,
+        100..1000 => 3,
+        _ => int.ilog10() as usize + 1,
+    };
+    let mut at = neg + int_digits;
+    let mut rest = int;
+    while rest >= 10 {
+        at -= 2;
+        text[at..at + 2].copy_from_slice(&PAIRS[(rest % 100) as usize]);
+        rest /= 100;
+    }
+    if at > neg {
+        text[neg] = b'0' + rest as u8;
+    }
+    let point = neg + int_digits;
+    text[point] = b'.';
+    text[point + 1..point + 3].copy_from_slice(&PAIRS[frac / 100]);
+    text[point + 3..point + 5].copy_from_slice(&PAIRS[frac % 100]);
+    let len = point + 1 + 4 - frac_zeros(frac);
+    let old = j.out.len();
+    j.out.extend_from_slice(&text);
+    j.out.truncate(old + len);
+}
+
+/// Trailing decimal zeros of a fraction 0 ‥ 9999 written as four digits, at most three
+/// (one digit stays).
+fn frac_zeros(frac: usize) -> usize {
+    match frac {
+        f if f % 1000 == 0 => 3,
+        f if f % 100 == 0 => 2,
+        f if f % 10 == 0 => 1,
+        _ => 0,
+    }
 }

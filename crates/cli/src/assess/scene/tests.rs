@@ -54,3 +54,68 @@ fn hand_written_scene_json_equals_serde_json() {
     }
     assert!(with_outline > 200, "{with_outline}");
 }
+
+fn fixed_point_text(x: f64) -> String {
+    let mut out = Vec::new();
+    json::num(&mut crate::verdict::json::Json::new(&mut out), x);
+    String::from_utf8(out).expect("ASCII")
+}
+
+#[test]
+fn fixed_point_numbers_are_serde_json_text() {
+    // Edge cases: zeros of both signs, the trimming of each fraction digit, the 10^11 bound,
+    // values that are not multiples of 10^-4 (the shortest-digits path), non-finite.
+    for x in [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.0001,
+        -0.0001,
+        0.001,
+        0.01,
+        0.1,
+        0.18,
+        0.95,
+        0.0316,
+        -0.3162,
+        12.5,
+        100.0,
+        123_456.789,
+        99_999_999_999.999_9,
+        1e11,
+        -1e11,
+        1e15,
+        0.000_05,
+        -0.000_01,
+        1.0 / 3.0,
+        f64::MIN_POSITIVE,
+        f64::MAX,
+    ] {
+        let serde = serde_json::to_string(&x).expect("finite");
+        assert_eq!(fixed_point_text(x), serde, "{x:e}");
+    }
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(fixed_point_text(x), "null");
+    }
+}
+
+proptest::proptest! {
+    #[test]
+    fn multiples_of_a_tenth_of_a_millimetre_are_serde_json_text(
+        k in -1_000_000_000_000_000i64..1_000_000_000_000_000,
+        scale in 0u32..12,
+    ) {
+        // k·10⁻⁴ scaled down by 10^scale, then rounded as the scene rounds: short and long
+        // integer parts, every count of fraction digits.
+        let x = super::r4(k as f64 / 10f64.powi(scale as i32 + 4));
+        proptest::prop_assert_eq!(fixed_point_text(x), serde_json::to_string(&x).expect("finite"));
+    }
+
+    #[test]
+    fn any_number_is_serde_json_text(bits in proptest::num::u64::ANY) {
+        let x = f64::from_bits(bits);
+        let want = if x.is_finite() { serde_json::to_string(&x).expect("finite") } else { "null".into() };
+        proptest::prop_assert_eq!(fixed_point_text(x), want);
+    }
+}
