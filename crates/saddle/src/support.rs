@@ -138,8 +138,7 @@ impl BaseOfSupport {
 
     #[inline(always)]
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
-        let (nearest_ss, dist) = border.nearest(p_ss);
-        let inside = self.contains(p_ss);
+        let (nearest_ss, dist, inside) = border.nearest(p_ss, self.heel_to_cop);
         // −dist outside by flipping the sign bit: a select on `inside` (a combination of
         // two comparisons) would be a branch.
         let outside_sign = u64::from(!inside) << 63;

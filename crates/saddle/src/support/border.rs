@@ -103,8 +103,11 @@ impl Border {
     /// a candidate, the best of side and stretch does not depend on |q|, and its root
     /// runs alongside the root of |q|² instead of after it: the roots are what this
     /// costs (≈ 40 cycles of latency each on the machines we measure).
+    ///
+    /// Also says whether p is in the BoS ([`BaseOfSupport::contains`]: |x| ≤ d_h and
+    /// |p|² ≤ r² on p's half), from the same |q|² and r (`dh` is d_h, m).
     #[inline(always)]
-    pub(super) fn nearest(&self, p: Vector2<f64>) -> (Vector2<f64>, f64) {
+    pub(super) fn nearest(&self, p: Vector2<f64>, dh: f64) -> (Vector2<f64>, f64, bool) {
         let (qx, qy) = (p.x.abs(), p.y);
         let h = &self.halves[usize::from(qy < 0.0)];
 
@@ -124,7 +127,8 @@ impl Border {
         // The arc, at distance |n − r| (= sqrt((n − r)²) exactly) when the projection
         // falls on it (r·q.x ≤ w·|q|), else out of the running (+∞). A NaN fails the
         // test and propagates.
-        let n = math::sqrt(qx * qx + qy * qy);
+        let n2 = qx * qx + qy * qy;
+        let n = math::sqrt(n2);
         let arc_d2 = (n - h.r) * (n - h.r);
         let arc_d2 = if h.r * qx <= h.w * n {
             arc_d2
@@ -151,7 +155,10 @@ impl Border {
         let i = if pieces_d2 < arc_d2 { pieces } else { 0 };
         let [x, y, distance] = candidates[i & 3];
         let x = if p.x < 0.0 { -x } else { x };
-        (Vector2::new(x, y), distance)
+        // |q|² = |p|² exactly (squares ignore the sign); h.r is `radius(p.y)` but for a
+        // NaN y, where both tests fail anyway (qx ≤ d_h or |q|² ≤ r² is then false).
+        let inside = (qx <= dh) & (n2 <= h.r * h.r);
+        (Vector2::new(x, y), distance, inside)
     }
 }
 
