@@ -277,3 +277,51 @@ fn beyond_step_bound_from_the_bracket_agrees_with_the_lm() {
     }
     assert!(beyond > 100, "{beyond}");
 }
+
+#[test]
+fn too_little_energy_for_any_step_is_never_one_step_or_beyond() {
+    // The verdict path (`requirement`) names EnergyShort without solving when T₀ < m g L
+    // (by 2·tol) and the earliest step is within the bound: no step satisfies eq. 27
+    // then, so the full solve can only end in a planar-FPE status too. Checked on the random states (approaching ones included,
+    // where the bound is taken before the flight to the fall), and the verdict against
+    // `assess`'s, which runs the full solve.
+    let adv = walk::advisor(70.0, 1.70);
+    let mut s = adv.settings.sfpe;
+    s.max_step_length = adv.settings.capture.max_step_length;
+    let tol = s.lm.tolerance;
+    let (mut short, mut approaching) = (0, 0);
+    for w in &random_inputs(6000) {
+        let rel = w.com - w.pivot;
+        let Ok(f) = sip_from_cog(
+            &adv.body,
+            &rel,
+            &w.com_velocity,
+            w.heading,
+            STANDARD_GRAVITY,
+            true,
+        ) else {
+            continue;
+        };
+        if f.sip.total_energy(&f.state) >= f.sip.upright_energy() * (1.0 - 2.0 * tol) {
+            continue;
+        }
+        let verdict = adv.assess(w).map(|a| a.requirement);
+        assert_eq!(format!("{verdict:?}"), format!("{:?}", adv.requirement(w)));
+        if 2.0 * f.state.theta >= s.alpha_limit(f.sip.length) - 0.05 {
+            continue; // the earliest step may be beyond the bound: BeyondStepBound
+        }
+        short += 1;
+        approaching += usize::from(f.state.omega < 0.0);
+        let full = sfpe(&f.sip, &f.state, &s).unwrap();
+        assert!(
+            !matches!(
+                full.status,
+                SfpeStatus::OneStep | SfpeStatus::BeyondStepBound
+            ),
+            "{:?}: {:?}",
+            f.state,
+            full.status
+        );
+    }
+    assert!(short > 1000 && approaching > 300, "{short} {approaching}");
+}

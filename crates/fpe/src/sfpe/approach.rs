@@ -86,9 +86,9 @@ fn turning_point(sip: &Sip, t0: f64, k0: f64, theta0: f64) -> Option<f64> {
     Some(hi)
 }
 
-/// The closed-form flight from `now` (θ ≥ 0, ω < 0) to the start of the fall.
-pub(super) fn approach(sip: &Sip, now: &SipState) -> Option<Approach> {
-    let t0 = sip.total_energy(now);
+/// The closed-form flight from `now` (θ ≥ 0, ω < 0) to the start of the fall; `t0` is
+/// its total energy [`Sip::total_energy`] (J).
+pub(super) fn approach(sip: &Sip, now: &SipState, t0: f64) -> Option<Approach> {
     let k0 = sip.vertical_momentum(now);
     let (f0, _) = radicand(sip, t0, k0, 0.0)?;
     let over_top = f0 > 0.0;
@@ -195,7 +195,8 @@ mod tests {
                 gamma,
                 omega,
             };
-            let Some(Approach::Falls(sip2, st, t)) = approach(&p, &now) else {
+            let Some(Approach::Falls(sip2, st, t)) = approach(&p, &now, p.total_energy(&now))
+            else {
                 panic!("{now:?}: no fall");
             };
             let o = fine(&p, &now, t);
@@ -236,7 +237,10 @@ mod tests {
         };
         // The closed form either sees the wait exceed 1.5 s or leaves this near-double
         // root to RK4; the SFPE says "not falling" either way.
-        assert!(!matches!(approach(&p, &now), Some(Approach::Falls(..))));
+        assert!(!matches!(
+            approach(&p, &now, p.total_energy(&now)),
+            Some(Approach::Falls(..))
+        ));
         let r = super::super::solve(&p, &now, &super::super::SfpeSettings::default()).unwrap();
         assert_eq!(r.status, super::super::SfpeStatus::NotFalling);
     }

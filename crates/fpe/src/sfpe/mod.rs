@@ -36,6 +36,9 @@ const WARM_RESIDUAL: f64 = 0.05;
 const WARM_BUDGET: u32 = 6;
 /// … and from the cold start, before the LM runs.
 const COLD_BUDGET: u32 = 8;
+/// Relative margin below m g L of the total energy for the verdict's EnergyShort before
+/// the flight to the fall (covers the 20 ms RK4 fallback's energy drift over ≤ 1.5 s).
+const APPROACH_ENERGY_MARGIN: f64 = 1e-3;
 /// Illinois steps along α before the cold Newton–Broyden start (and the LM's start, as
 /// sessions 1–2). Fewer (4–5) would save ≈ 0.3k instructions a call, but Newton then
 /// lands on the other root of a two-root state more often (223 of 50k random states
@@ -152,8 +155,25 @@ fn solve_with(
         // Moving towards the pivot: fly on until it falls away, over the top or back
         // (closed form, else RK4 20 ms, ≤ 1.5 s), then solve from there; the wait joins
         // time_to_impact.
+        let t0 = sip.total_energy(now);
+        // The energy bound of `solve_falling` before the approach: the flight to the fall
+        // conserves T₀ (to round-off in closed form; the RK4 fallback drifts, far less
+        // than the margin APPROACH_ENERGY_MARGIN) and does not raise θ (it moves towards
+        // the pivot until ω = 0; an RK4 step past that by ≤ ½ θ̈ (20 ms)² ≪ 0.025 rad),
+        // so with 2θ a margin short of α_lim the earliest step is not beyond the bound
+        // after it either: whatever the approach gives — a fall, NotFalling — the verdict
+        // is the planar FPE's. Not with a hint, whose update would differ from the full
+        // solve's.
+        if m.verdict_only
+            && hint.is_none()
+            && t0 < sip.upright_energy() * (1.0 - APPROACH_ENERGY_MARGIN)
+            && 2.0 * now.theta < settings.alpha_limit(sip.length) - 0.05
+        {
+            result.status = SfpeStatus::EnergyShort;
+            return Ok(result);
+        }
         let closed = match rk4_step {
-            None => approach::approach(sip, now),
+            None => approach::approach(sip, now, t0),
             Some(_) => None,
         };
         let fall = match closed {
@@ -229,6 +249,19 @@ fn solve_falling(
     if a_lo >= a_hi {
         result.status = SfpeStatus::BeyondStepBound;
         return Ok(finish(Vector2::new(a_hi, 0.0), result));
+    }
+    // TE⁺ = KE⁺ + m g L cos θ⁻ ≤ KE⁻ + m g L cos θ⁻ = T₀ for every step (the impact only
+    // loses energy, §3; the flight conserves it), so r₂₇ ≤ (T₀ − m g L)/(m g L): below
+    // −2·tol no step satisfies eq. 27 and no α is found beyond the bound (the earliest
+    // step being beyond it is decided above) — the verdict is the planar FPE's whatever
+    // the LM would name it. (The full answer still runs the LM
+    // for the step and the status it has always given.)
+    if m.verdict_only && p.t0 < sip.upright_energy() * (1.0 - 2.0 * settings.lm.tolerance) {
+        result.status = SfpeStatus::EnergyShort;
+        if let Some(h) = hint {
+            h.clear();
+        }
+        return Ok(result);
     }
     let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
     let tol = settings.lm.tolerance;

@@ -260,6 +260,55 @@ mod tests {
     }
 
     #[test]
+    fn no_step_leaves_more_energy_than_the_fall_had() {
+        // The bound behind the verdict's early EnergyShort: TE⁺ ≤ T₀ for every step
+        // (Carnot: the impact only loses energy, §3), so r₂₇ ≤ (T₀ − mgL)/mgL. Brute
+        // force over a 41 × 41 grid of the box for spinning, tilting and slow states,
+        // each r₂₇ against the bound to round-off.
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let e = sip.upright_energy();
+        let kref = 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98);
+        let states = [
+            (0.1, 0.2, 0.7),
+            (0.05, -0.6, 0.2),
+            (0.2, 0.0, 0.05),
+            (0.02, 1.0, 0.0),
+        ];
+        let mut finite_points = 0;
+        for (theta, gamma, omega) in states {
+            let now = SipState {
+                theta_z: 0.0,
+                theta,
+                gamma,
+                omega,
+            };
+            let t0 = sip.total_energy(&now);
+            let p = Problem {
+                sip: &sip,
+                t0,
+                k0: sip.vertical_momentum(&now),
+                theta0: theta,
+                tan0: tan(theta),
+                kref,
+            };
+            let bound = (t0 - e) / e;
+            for a in 0..=40 {
+                for z in 0..=40 {
+                    let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(a) / 40.0;
+                    let x = Vector2::new(alpha, -1.0 + f64::from(z) / 20.0);
+                    let r = p.residual(&x);
+                    if r.x.is_finite() {
+                        finite_points += 1;
+                        assert!(r.x <= bound + 1e-13, "{now:?} at {x:?}: {} > {bound}", r.x);
+                    }
+                }
+            }
+        }
+        assert!(finite_points > 4 * 1500, "{finite_points}");
+    }
+
+    #[test]
     fn bad_settings_name_the_field() {
         let s = SfpeSettings {
             max_alpha_z: 2.0,
