@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Quantity, SaddleError, SettingsError, positive};
 use crate::frame::SaddleFrame;
-use crate::potential::{PotentialStatus, Side, potential_streamed};
+use crate::potential::{Legs, PotentialStatus, Side, potential_streamed};
 use crate::settings::SaddleSettings;
 use crate::support::{BaseOfSupport, Margin};
 
@@ -149,11 +149,16 @@ impl SaddleSpace {
         {
             return Err(e);
         }
-        let (cop, h) = if s.right {
-            (input.right, input.h_right)
-        } else {
-            (input.left, input.h_left)
+        // By the side's own comparison (y_SS ≥ 0), not `s.right`'s (y_SS < 0): selects
+        // of f64 that share a comparison compile to a branch on x86, and this one would be
+        // mispredicted on a stream of random postures.
+        let legs = Legs {
+            left: input.left,
+            right: input.right,
+            h_left: input.h_left,
+            h_right: input.h_right,
         };
+        let (cop, h) = legs.of(s.side);
         Ok(SaddleState {
             frame: s.frame,
             bos: s.bos,

@@ -85,8 +85,10 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
     let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
     let atan_t = t - t * (s1 + s2);
-    let octant =
-        usize::from(f > 0.5) | usize::from(swapped) << 1 | usize::from(x.is_sign_negative()) << 2;
+    // The shift bit from f's own bits (1.0 has bit 52 set, 0.0 none): with `f > 0.5` the
+    // comparison above had a second use and its select compiled to a branch.
+    let shifted = (f.to_bits() >> 52) as usize & 1;
+    let octant = shifted | usize::from(swapped) << 1 | usize::from(x.is_sign_negative()) << 2;
     let (hi, lo, sigma) = OCTANT[octant & 7];
     // r ≥ +0, so y's sign bit is the result's (a select on it would be a branch).
     (hi + (sigma * atan_t + lo)).copysign(y)

@@ -30,8 +30,6 @@ pub(super) struct Stability {
     pub(super) xcom_margin: Margin,
     /// 1/ω0 on the CoM's side (s).
     pub(super) inv_omega0: f64,
-    /// Whether the CoM is right of the saddle line (y_SS < 0); `side` as a flag.
-    pub(super) right: bool,
     /// The pendulum lengths l of the left and right side (m), for the checks.
     lengths: (f64, f64),
 }
@@ -97,7 +95,6 @@ impl SaddleSpace {
             com_margin,
             xcom_margin,
             inv_omega0,
-            right,
             lengths: (l_left, l_right),
         }
     }

@@ -6,8 +6,10 @@
 //! an index into the candidates. What keeps LLVM from turning this back into branches
 //! on x86: each `f64` select has a comparison of its own (two selects on one
 //! comparison, or a select whose comparison is also used elsewhere, become a branch),
-//! and a piece that does not exist is a candidate at +∞ rather than a flag. The one
-//! branch left picks the half (q.y < 0), which a real stream changes once per step.
+//! and a piece that does not exist is a candidate at +∞ rather than a flag, and the
+//! half is copied into registers (a comparison on a value loaded through an index
+//! becomes a branch too). The one branch left picks the half (q.y < 0), which a real
+//! stream changes once per step.
 
 use nalgebra::Vector2;
 
@@ -109,7 +111,14 @@ impl Border {
     #[inline(always)]
     pub(super) fn nearest(&self, p: Vector2<f64>, dh: f64) -> (Vector2<f64>, f64, bool) {
         let (qx, qy) = (p.x.abs(), p.y);
-        let h = &self.halves[usize::from(qy < 0.0)];
+        // The half by value, so its fields are registers: the comparisons below on
+        // fields fetched through an index (a load) compiled to branches, one per select.
+        // This one branch per point is what is left (it follows the step in a stream).
+        let h = if qy < 0.0 {
+            self.halves[1]
+        } else {
+            self.halves[0]
+        };
 
         // The side segment and the stretch of y = 0, each at +∞ when absent; the first
         // of the two wins a tie.
