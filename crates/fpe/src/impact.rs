@@ -87,8 +87,21 @@ pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Imp
 pub(crate) fn impact_sc(
     sip: &Sip,
     pre: &SipState,
+    sc: (f64, f64),
+    d: &Vector3<f64>,
+) -> Option<Impact> {
+    impact_sc_with(sip, pre, sc, d, true)
+}
+
+/// [`impact_sc`]; without `full` only the new pivot, the post-impact state and the
+/// energy after (bit for bit the same), the post-impact inertia, impulse, kinetic energy
+/// before and trailing-foot speed left at zero — for the step advisor's verdict.
+pub(crate) fn impact_sc_with(
+    sip: &Sip,
+    pre: &SipState,
     (st, ct): (f64, f64),
     d: &Vector3<f64>,
+    full: bool,
 ) -> Option<Impact> {
     let m = sip.mass;
     let l = sip.length;
@@ -123,12 +136,30 @@ pub(crate) fn impact_sc(
     );
     let rhs = Vector2::new(dot(&s[0], &v_pre, &w_pre), dot(&s[1], &v_pre, &w_pre));
     let u = solve2(&p, &rhs)?;
+    let kinetic_after = 0.5 * u.dot(&(p * u));
+    if !full {
+        let out = Impact {
+            new_pivot: b,
+            post: SipState {
+                theta_z: tz,
+                theta: th,
+                gamma: u.y,
+                omega: u.x,
+            },
+            post_inertia: Matrix3::zeros(),
+            impulse: Vector3::zeros(),
+            kinetic_before: 0.0,
+            kinetic_after,
+            vertical_momentum_after: (p * u).y,
+            trailing_foot_vz: 0.0,
+        };
+        return (out.post.is_finite() && out.kinetic_after.is_finite()).then_some(out);
+    }
     let v_post = s[0].0 * u.x + s[1].0 * u.y;
     let w_post = s[0].1 * u.x + s[1].1 * u.y;
     let rf_post = frame(stz, ctz, sth, cth);
     let post_inertia = rf_post.transpose() * iw * rf_post;
     let kinetic_before = 0.5 * m * v_pre.norm_squared() + 0.5 * w_pre.dot(&(iw * w_pre));
-    let kinetic_after = 0.5 * u.dot(&(p * u));
     let trailing = v_post + w_post.cross(&(-r_ag));
     let out = Impact {
         new_pivot: b,

@@ -89,7 +89,8 @@ pub fn solve_reference(
 /// only the status and, for `OneStep`, the landing point and step length: the same
 /// status and landing point, bit for bit, without the rest of the step (energies,
 /// impulse, the eq. 21–28 re-check; for any status but `OneStep` the step is left at its
-/// default, and `max_equation_residual` at 0).
+/// default, and `max_equation_residual` at 0). `sip` must come from [`Sip::new`] (it is
+/// not validated again).
 pub(crate) fn solve_for_verdict(
     sip: &Sip,
     now: &SipState,
@@ -128,7 +129,9 @@ fn solve_with(
     hint: Option<&mut SfpeHint>,
 ) -> Result<SfpeResult, FpeError> {
     let rk4_step = m.rk4_step;
-    sip.validate()?;
+    if !m.verdict_only {
+        sip.validate()?; // the verdict's SIP is `Sip::new`'s, checked just before
+    }
     settings.validate()?;
     if !now.is_finite() {
         return Err(FpeError::NotFinite(Quantity::Angle));
@@ -396,7 +399,7 @@ fn finish(
     if verdict_only && !one_step && result.status != SfpeStatus::BeyondStepBound {
         return result; // a planar-FPE verdict, whatever the step (NoConvergence below too)
     }
-    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x) else {
+    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x, !verdict_only) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
-use crate::impact::{Impact, impact_sc};
+use crate::impact::{Impact, impact_sc_with};
 use crate::math::{atan, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
@@ -55,8 +55,10 @@ pub(super) struct Problem<'a> {
 impl Problem<'_> {
     /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z), with the
     /// sines and cosines it took (each once, shared by eq. 21–24 and the caller's
-    /// re-check). θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z.
-    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact, Trig)> {
+    /// re-check). θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z. Without `full`
+    /// the impact holds only the new pivot, the post-impact state and the energies after
+    /// ([`crate::impact::impact_sc_with`]).
+    pub(super) fn eval(&self, x: &Vector2<f64>, full: bool) -> Option<(SipState, Impact, Trig)> {
         let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
         let th = atan(tan(0.5 * x.x) / cz).max(self.theta0);
         let (s, c) = sin_cos(th);
@@ -69,7 +71,7 @@ impl Problem<'_> {
         };
         // swing_leg_direction(α, α_z) from the same sines and cosines.
         let d = Vector3::new(-sa * cz, -sa * sz, ca);
-        let imp = impact_sc(self.sip, &pre, (s, c), &d)?;
+        let imp = impact_sc_with(self.sip, &pre, (s, c), &d, full)?;
         Some((pre, imp, Trig { s, c, sa, ca, cz }))
     }
 
@@ -197,7 +199,7 @@ mod tests {
             Vector2::new(0.5, 0.2),
             Vector2::new(0.7, -0.4),
         ] {
-            let (pre, imp, _) = p.eval(&x).unwrap();
+            let (pre, imp, _) = p.eval(&x, true).unwrap();
             let e = sip.upright_energy();
             let full = Vector2::new(
                 (imp.kinetic_after + sip.potential_energy(pre.theta) - e) / e,
