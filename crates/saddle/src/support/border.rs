@@ -5,11 +5,10 @@
 //! candidate is computed, the distance is a running minimum and the point is fetched by
 //! an index into the candidates. What keeps LLVM from turning this back into branches
 //! on x86: each `f64` select has a comparison of its own (two selects on one
-//! comparison, or a select whose comparison is also used elsewhere, become a branch),
-//! and a piece that does not exist is a candidate at +∞ rather than a flag, and the
-//! half is copied into registers (a comparison on a value loaded through an index
-//! becomes a branch too). The one branch left picks the half (q.y < 0), which a real
-//! stream changes once per step.
+//! comparison, a select whose comparison is also used elsewhere, or one comparing a
+//! value loaded through an index, become a branch), a piece that does not exist is a
+//! candidate at +∞ rather than a flag, and the point's half is picked by bit masks from
+//! the sign of q.y (five selects on one comparison would be a branch).
 
 use nalgebra::Vector2;
 
@@ -87,6 +86,23 @@ impl Border {
         }
     }
 
+    /// The half a point with SS ordinate `y` is on (the right one for y < 0), picked
+    /// by masks from y's sign bit: a select would be a branch, mispredicted on random
+    /// postures. y + 0 turns −0 into +0, so the sign bit says exactly y < 0 (a NaN
+    /// picks by its sign; the point is then meaningless anyway).
+    #[inline(always)]
+    fn half_of(&self, y: f64) -> Half {
+        let m = sign_mask(y + 0.0);
+        let [l, r] = self.halves;
+        Half {
+            r: pick(m, r.r, l.r),
+            w: pick(m, r.w, l.w),
+            side_x: pick(m, r.side_x, l.side_x),
+            side_lo: pick(m, r.side_lo, l.side_lo),
+            side_hi: pick(m, r.side_hi, l.side_hi),
+        }
+    }
+
     /// Nearest point of the border and its (unsigned) distance (m).
     ///
     /// The border is symmetric in x_SS, so the search runs on q = (|x|, y) and the sign
@@ -111,14 +127,7 @@ impl Border {
     #[inline(always)]
     pub(super) fn nearest(&self, p: Vector2<f64>, dh: f64) -> (Vector2<f64>, f64, bool) {
         let (qx, qy) = (p.x.abs(), p.y);
-        // The half by value, so its fields are registers: the comparisons below on
-        // fields fetched through an index (a load) compiled to branches, one per select.
-        // This one branch per point is what is left (it follows the step in a stream).
-        let h = if qy < 0.0 {
-            self.halves[1]
-        } else {
-            self.halves[0]
-        };
+        let h = self.half_of(qy);
 
         // The side segment and the stretch of y = 0, each at +∞ when absent; the first
         // of the two wins a tie.
@@ -176,4 +185,17 @@ impl Border {
 fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     let below_hi = if x < hi { x } else { hi };
     if x > lo { below_hi } else { lo }
+}
+
+/// All ones when `x`'s sign bit is set (x < 0, −0, or a NaN with the sign set), else 0.
+#[inline(always)]
+fn sign_mask(x: f64) -> u64 {
+    ((x.to_bits() as i64) >> 63) as u64
+}
+
+/// `a` where `m` is all ones, `b` where it is 0, by bits: no branch, whatever LLVM
+/// thinks of the prediction.
+#[inline(always)]
+fn pick(m: u64, a: f64, b: f64) -> f64 {
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
