@@ -16,7 +16,9 @@
 
 mod approach;
 mod bracket;
+mod finish;
 mod newton;
+mod planar;
 mod problem;
 mod types;
 
@@ -25,7 +27,8 @@ use nalgebra::{Matrix2, Vector2};
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::{self, LmStatus};
 use crate::math::{sqrt, tan};
-use crate::sip::{Sip, SipState, rot_z};
+use crate::sip::{Sip, SipState};
+use finish::finish;
 use problem::Problem;
 pub use types::{SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
 
@@ -303,14 +306,14 @@ fn solve_falling(
     let mut a0 = 0.5 * (a_lo + a_hi);
     let mut r_a0 = None; // r(a0, 0) when already evaluated: the LM's first residual
     if root.is_none() {
-        let r1 = |a: f64| p.residual(&Vector2::new(a, 0.0));
+        let r1 = |a: f64| p.residual_planar(a, false);
         let (mut r_lo, r_hi) = (r1(a_lo), r1(a_hi));
         // A fall from a turning point: r(2θ₀, 0) is not finite by round-off alone. When
         // it is positive read so, the bracket and Newton run as for any other fall; when
         // that finds no root the LM runs as it did (from the midpoint).
         let mut turning = false;
         if fast && now.omega == 0.0 && !r_lo.x.is_finite() && r_hi.x < 0.0 {
-            let r = p.residual_at_turning(&Vector2::new(a_lo, 0.0));
+            let r = p.residual_planar(a_lo, true);
             if r.x > 0.0 {
                 (r_lo, turning) = (r, true);
             }
@@ -384,73 +387,4 @@ fn solve_falling(
         };
     }
     Ok(r)
-}
-
-/// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals. With
-/// `verdict_only` ([`solve_for_verdict`]) only what decides the status and the landing.
-fn finish(
-    p: &Problem<'_>,
-    now: &SipState,
-    x: Vector2<f64>,
-    mut result: SfpeResult,
-    verdict_only: bool,
-) -> SfpeResult {
-    let one_step = result.status == SfpeStatus::OneStep;
-    if verdict_only && !one_step && result.status != SfpeStatus::BeyondStepBound {
-        return result; // a planar-FPE verdict, whatever the step (NoConvergence below too)
-    }
-    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x, !verdict_only) else {
-        result.status = SfpeStatus::NoConvergence;
-        return result;
-    };
-    if verdict_only && !one_step {
-        return result;
-    }
-    let (dz, t) = p.flight(pre.theta);
-    let tz = now.theta_z + dz;
-    let rot = rot_z(tz);
-    let landing = rot * imp.new_pivot;
-    if verdict_only {
-        result.step.landing = landing;
-        result.step.step_length = crate::math::hypot(landing.x, landing.y);
-        result.step.post = SipState {
-            theta_z: imp.post.theta_z + tz,
-            ..imp.post
-        };
-        return result;
-    }
-    let sip = p.sip;
-    let e = sip.upright_energy();
-    // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
-    let mm = sip.mass_matrix_sc(s, c);
-    let u = Vector2::new(pre.omega, pre.gamma);
-    let te = imp.kinetic_after + e * c;
-    let kref = p.kref;
-    let pre_w = SipState { theta_z: tz, ..pre };
-    let res = [
-        (0.5 * u.dot(&(mm * u)) + e * c - p.t0) / e, // eq. 21
-        c * (1.0 - ca) - s * sa * cz,                // eq. 22 (B_z / L)
-        ((mm * u).y - p.k0) / kref,                  // eq. 23
-        (te - e) / e,                                // eq. 27
-        imp.vertical_momentum_after / kref,          // eq. 28
-    ];
-    result.max_equation_residual = res.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
-    result.post_inertia = imp.post_inertia;
-    result.step = SfpeStep {
-        alpha: x.x,
-        alpha_z: x.y,
-        pre: pre_w,
-        post: SipState {
-            theta_z: imp.post.theta_z + tz,
-            ..imp.post
-        },
-        landing,
-        step_length: crate::math::hypot(landing.x, landing.y),
-        time_to_impact: t,
-        energy_after: te,
-        energy_loss: imp.energy_loss(),
-        vertical_momentum_after: imp.vertical_momentum_after,
-        impulse: rot * imp.impulse,
-    };
-    result
 }

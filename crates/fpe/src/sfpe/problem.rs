@@ -81,17 +81,6 @@ impl Problem<'_> {
     /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both. The inertia terms
     /// are taken in the leg frame (aᵀ I_F b with a = R_yᵀ v), so I_W is never formed.
     pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
-        self.residual_with(x, false)
-    }
-
-    /// [`Problem::residual`] for a fall from a turning point (ω₀ = 0): there the Routh
-    /// radicand at θ⁻ = θ₀ is zero and computed a few ulps below it, which `turning`
-    /// reads as ω⁻ = 0 (so r(2θ₀, 0) is finite).
-    pub(super) fn residual_at_turning(&self, x: &Vector2<f64>) -> Vector2<f64> {
-        self.residual_with(x, true)
-    }
-
-    fn residual_with(&self, x: &Vector2<f64>, turning: bool) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
         let (sa, ca) = sin_cos(x.x);
@@ -99,7 +88,7 @@ impl Problem<'_> {
         let t = (sa / (1.0 + ca) / cz).max(self.tan0);
         let c = 1.0 / sqrt(1.0 + t * t);
         let s = t * c;
-        let Some((w, g)) = sip.rates_at_sc_floored(s, c, self.t0, self.k0, 1.0, turning) else {
+        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
             return nan;
         };
         let l = sip.length;
@@ -219,7 +208,7 @@ mod tests {
         // the current one, so eq. 27–28 there follow from `impact()` on (θ₀, γ₀, ω = 0)
         // directly — the full 6-D impulse form, not the lean residual. The lean residual
         // re-derives θ⁻ from tan(α/2), and the radicand lands a few ulps below zero on
-        // some states (NaN); `residual_at_turning` must be finite on all and match.
+        // some states (NaN); `residual_planar(·, true)` must be finite on all and match.
         let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
         let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
         let e = sip.upright_energy();
@@ -247,7 +236,7 @@ mod tests {
                 (imp.kinetic_after + sip.potential_energy(theta0) - e) / e,
                 imp.vertical_momentum_after / kref,
             );
-            let r = p.residual_at_turning(&x);
+            let r = p.residual_planar(x.x, true);
             // ω⁻ = √(radicand/M_eff) turns a radicand of round-off size (~1e-13 J) into
             // ω⁻ ~ 1e-8 rad/s where it lands above zero: agreement to 1e-9, not 1e-12.
             assert!((r - full).amax() < 1e-9, "θ₀ {theta0}: {r:?} vs {full:?}");
@@ -259,6 +248,51 @@ mod tests {
             }
         }
         assert!(plain_nan > 0, "the round-off case is exercised");
+    }
+
+    #[test]
+    fn planar_residual_is_the_residual_at_zero_yaw_bit_for_bit() {
+        // The bracket's residual leaves out the terms α_z = 0 zeroes; it must be the
+        // general residual at (α, 0) exactly, over α in the box for assorted states.
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let mut finite = 0;
+        for (theta, gamma, omega) in [
+            (0.1, 0.2, 0.7),
+            (0.05, -0.6, 0.2),
+            (0.3, 0.0, 1.5),
+            (0.2, 0.9, 0.0),
+        ] {
+            let now = SipState {
+                theta_z: 0.0,
+                theta,
+                gamma,
+                omega,
+            };
+            let p = Problem {
+                sip: &sip,
+                t0: sip.total_energy(&now),
+                k0: sip.vertical_momentum(&now),
+                theta0: theta,
+                tan0: tan(theta),
+                kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
+            };
+            for k in 0..=1000 {
+                let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(k) / 1000.0;
+                let (a, b) = (
+                    p.residual(&Vector2::new(alpha, 0.0)),
+                    p.residual_planar(alpha, false),
+                );
+                if a.x.is_nan() {
+                    assert!(b.x.is_nan());
+                    continue;
+                }
+                finite += 1;
+                assert_eq!(a.x.to_bits(), b.x.to_bits(), "{now:?} at α = {alpha}");
+                assert_eq!(a.y.to_bits(), b.y.to_bits(), "{now:?} at α = {alpha}");
+            }
+        }
+        assert!(finite > 3500, "{finite}");
     }
 
     #[test]

@@ -1,0 +1,78 @@
+//! The answer at the solver's root (or best point): the step, the landing point in the
+//! world, the flight time and the eq. 21–28 re-check — or, for the step advisor's
+//! verdict, only what decides the status and the landing.
+
+use nalgebra::Vector2;
+
+use super::problem::{self, Problem};
+use super::{SfpeResult, SfpeStatus, SfpeStep};
+use crate::sip::{SipState, rot_z};
+
+/// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals. With
+/// `verdict_only` ([`super::solve_for_verdict`]) only what decides the status and the landing.
+pub(super) fn finish(
+    p: &Problem<'_>,
+    now: &SipState,
+    x: Vector2<f64>,
+    mut result: SfpeResult,
+    verdict_only: bool,
+) -> SfpeResult {
+    let one_step = result.status == SfpeStatus::OneStep;
+    if verdict_only && !one_step && result.status != SfpeStatus::BeyondStepBound {
+        return result; // a planar-FPE verdict, whatever the step (NoConvergence below too)
+    }
+    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x, !verdict_only) else {
+        result.status = SfpeStatus::NoConvergence;
+        return result;
+    };
+    if verdict_only && !one_step {
+        return result;
+    }
+    let (dz, t) = p.flight(pre.theta);
+    let tz = now.theta_z + dz;
+    let rot = rot_z(tz);
+    let landing = rot * imp.new_pivot;
+    if verdict_only {
+        result.step.landing = landing;
+        result.step.step_length = crate::math::hypot(landing.x, landing.y);
+        result.step.post = SipState {
+            theta_z: imp.post.theta_z + tz,
+            ..imp.post
+        };
+        return result;
+    }
+    let sip = p.sip;
+    let e = sip.upright_energy();
+    // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
+    let mm = sip.mass_matrix_sc(s, c);
+    let u = Vector2::new(pre.omega, pre.gamma);
+    let te = imp.kinetic_after + e * c;
+    let kref = p.kref;
+    let pre_w = SipState { theta_z: tz, ..pre };
+    let res = [
+        (0.5 * u.dot(&(mm * u)) + e * c - p.t0) / e, // eq. 21
+        c * (1.0 - ca) - s * sa * cz,                // eq. 22 (B_z / L)
+        ((mm * u).y - p.k0) / kref,                  // eq. 23
+        (te - e) / e,                                // eq. 27
+        imp.vertical_momentum_after / kref,          // eq. 28
+    ];
+    result.max_equation_residual = res.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
+    result.post_inertia = imp.post_inertia;
+    result.step = SfpeStep {
+        alpha: x.x,
+        alpha_z: x.y,
+        pre: pre_w,
+        post: SipState {
+            theta_z: imp.post.theta_z + tz,
+            ..imp.post
+        },
+        landing,
+        step_length: crate::math::hypot(landing.x, landing.y),
+        time_to_impact: t,
+        energy_after: te,
+        energy_loss: imp.energy_loss(),
+        vertical_momentum_after: imp.vertical_momentum_after,
+        impulse: rot * imp.impulse,
+    };
+    result
+}
