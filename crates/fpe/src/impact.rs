@@ -87,31 +87,15 @@ pub fn impact(sip: &Sip, pre: &SipState, alpha: f64, alpha_z: f64) -> Option<Imp
 pub(crate) fn impact_sc(
     sip: &Sip,
     pre: &SipState,
-    sc: (f64, f64),
-    d: &Vector3<f64>,
-) -> Option<Impact> {
-    impact_sc_with(sip, pre, sc, d, true)
-}
-
-/// [`impact_sc`]; without `full` only the new pivot, the post-impact state and the
-/// energy after (bit for bit the same), the post-impact inertia, impulse, kinetic energy
-/// before and trailing-foot speed left at zero — for the step advisor's verdict.
-pub(crate) fn impact_sc_with(
-    sip: &Sip,
-    pre: &SipState,
     (st, ct): (f64, f64),
     d: &Vector3<f64>,
-    full: bool,
 ) -> Option<Impact> {
     let m = sip.mass;
     let l = sip.length;
     // Each angle's sine and cosine once: F = R_z(θ_z) R_y(θ), the COG L F ẑ, the foot
     // B = COG − L F d(α, α_z) (the same placement as [`Sip::swing_foot`]).
-    let (sz, cz) = sin_cos(pre.theta_z);
-    let rf = frame(sz, cz, st, ct);
+    let (sz, cz, rf, r_ag, b) = placement(l, pre.theta_z, (st, ct), d);
     let iw = rf * sip.inertia * rf.transpose();
-    let r_ag = Vector3::new(st * cz, st * sz, ct) * l;
-    let b = r_ag - rf * d * l;
     let r_bg = r_ag - b;
     let y_pre = Vector3::new(-sz, cz, 0.0);
     let w_pre = Vector3::z() * pre.gamma + y_pre * pre.omega;
@@ -137,24 +121,6 @@ pub(crate) fn impact_sc_with(
     let rhs = Vector2::new(dot(&s[0], &v_pre, &w_pre), dot(&s[1], &v_pre, &w_pre));
     let u = solve2(&p, &rhs)?;
     let kinetic_after = 0.5 * u.dot(&(p * u));
-    if !full {
-        let out = Impact {
-            new_pivot: b,
-            post: SipState {
-                theta_z: tz,
-                theta: th,
-                gamma: u.y,
-                omega: u.x,
-            },
-            post_inertia: Matrix3::zeros(),
-            impulse: Vector3::zeros(),
-            kinetic_before: 0.0,
-            kinetic_after,
-            vertical_momentum_after: (p * u).y,
-            trailing_foot_vz: 0.0,
-        };
-        return (out.post.is_finite() && out.kinetic_after.is_finite()).then_some(out);
-    }
     let v_post = s[0].0 * u.x + s[1].0 * u.y;
     let w_post = s[0].1 * u.x + s[1].1 * u.y;
     let rf_post = frame(stz, ctz, sth, cth);
@@ -177,6 +143,29 @@ pub(crate) fn impact_sc_with(
         trailing_foot_vz: trailing.z,
     };
     (out.post.is_finite() && out.kinetic_after.is_finite()).then_some(out)
+}
+
+/// sin, cos θ_z, the leg frame F, the COG r_AG and the new pivot B (m) of [`impact_sc`]
+/// for a leg of length `l` (m) at heading `theta_z` with (sin, cos) θ and swing-leg
+/// direction `d`.
+#[inline(always)]
+fn placement(
+    l: f64,
+    theta_z: f64,
+    (st, ct): (f64, f64),
+    d: &Vector3<f64>,
+) -> (f64, f64, Matrix3<f64>, Vector3<f64>, Vector3<f64>) {
+    let (sz, cz) = sin_cos(theta_z);
+    let rf = frame(sz, cz, st, ct);
+    let r_ag = Vector3::new(st * cz, st * sz, ct) * l;
+    let b = r_ag - rf * d * l;
+    (sz, cz, rf, r_ag, b)
+}
+
+/// The new pivot B (m) of [`impact_sc`] for a leg of length `l` (m) at heading
+/// `theta_z`, the same bits.
+pub(crate) fn new_pivot(l: f64, theta_z: f64, sc: (f64, f64), d: &Vector3<f64>) -> Vector3<f64> {
+    placement(l, theta_z, sc, d).4
 }
 
 /// (sin, cos) of the leg angles (θ_z, θ) of [`leg_angles`] for the vector `r`, from its

@@ -2,10 +2,12 @@
 //! world, the flight time and the eq. 21–28 re-check — or, for the step advisor's
 //! verdict, only what decides the status and the landing.
 
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 
 use super::problem::{self, Problem};
 use super::{SfpeResult, SfpeStatus, SfpeStep};
+use crate::impact::new_pivot;
+use crate::math::{atan, sin_cos, tan};
 use crate::sip::{SipState, rot_z};
 
 /// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals. With
@@ -17,30 +19,17 @@ pub(super) fn finish(
     mut result: SfpeResult,
     verdict_only: bool,
 ) -> SfpeResult {
-    let one_step = result.status == SfpeStatus::OneStep;
-    if verdict_only && !one_step && result.status != SfpeStatus::BeyondStepBound {
-        return result; // a planar-FPE verdict, whatever the step (NoConvergence below too)
+    if verdict_only {
+        return finish_verdict(p, now, x, result);
     }
-    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x, !verdict_only) else {
+    let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };
-    if verdict_only && !one_step {
-        return result;
-    }
     let (dz, t) = p.flight(pre.theta);
     let tz = now.theta_z + dz;
     let rot = rot_z(tz);
     let landing = rot * imp.new_pivot;
-    if verdict_only {
-        result.step.landing = landing;
-        result.step.step_length = crate::math::hypot(landing.x, landing.y);
-        result.step.post = SipState {
-            theta_z: imp.post.theta_z + tz,
-            ..imp.post
-        };
-        return result;
-    }
     let sip = p.sip;
     let e = sip.upright_energy();
     // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
@@ -74,5 +63,45 @@ pub(super) fn finish(
         vertical_momentum_after: imp.vertical_momentum_after,
         impulse: rot * imp.impulse,
     };
+    result
+}
+
+/// [`finish`] for the verdict: the status (a root that moves away from upright, or an
+/// answer the impact cannot be evaluated at, is `NoConvergence` as in the full answer)
+/// and, for `OneStep`, the landing point — the new pivot by the same code as
+/// [`crate::impact()`]'s, the sign of ω⁺ from the residual's form of the impact
+/// ([`Problem::post_impact`]: ŷ″ = ẑ × r̂_BG, so ω⁺ < 0 heads for upright, the sign of
+/// the full answer's ω⁺θ⁺ whatever its ŷ″).
+fn finish_verdict(
+    p: &Problem<'_>,
+    now: &SipState,
+    x: Vector2<f64>,
+    mut result: SfpeResult,
+) -> SfpeResult {
+    let one_step = result.status == SfpeStatus::OneStep;
+    if !one_step && result.status != SfpeStatus::BeyondStepBound {
+        return result; // a planar-FPE verdict whatever the step
+    }
+    let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
+    let th = atan(tan(0.5 * x.x) / cz).max(p.theta0);
+    let (s, c) = sin_cos(th);
+    let l = p.sip.length;
+    let heads_up = p
+        .sip
+        .rates_at_sc(s, c, p.t0, p.k0, 1.0)
+        .and_then(|(w, g)| p.post_impact(s, c, w, g, (-sa * cz * l, -sa * sz * l, ca * l)))
+        .map(|(u, _)| u.x < 0.0);
+    match heads_up {
+        None => result.status = SfpeStatus::NoConvergence,
+        Some(false) if one_step => result.status = SfpeStatus::NoConvergence,
+        Some(_) if one_step => {
+            let d = Vector3::new(-sa * cz, -sa * sz, ca);
+            let (dz, _) = p.flight(th);
+            let landing = rot_z(now.theta_z + dz) * new_pivot(l, 0.0, (s, c), &d);
+            result.step.landing = landing;
+            result.step.step_length = crate::math::hypot(landing.x, landing.y);
+        }
+        Some(_) => {}
+    }
     result
 }

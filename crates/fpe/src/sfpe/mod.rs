@@ -354,7 +354,7 @@ fn solve_falling(
         result.iterations = root.iterations;
         result.status = SfpeStatus::OneStep;
         let mut r = finish(root.x, result);
-        if r.step.post.omega * r.step.post.theta >= 0.0 {
+        if !m.verdict_only && r.step.post.omega * r.step.post.theta >= 0.0 {
             r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
         }
         if let Some(h) = hint {
@@ -376,7 +376,10 @@ fn solve_falling(
         _ => SfpeStatus::NoConvergence,
     };
     let mut r = finish(out.x, result);
-    if r.status == SfpeStatus::OneStep && r.step.post.omega * r.step.post.theta >= 0.0 {
+    if !m.verdict_only
+        && r.status == SfpeStatus::OneStep
+        && r.step.post.omega * r.step.post.theta >= 0.0
+    {
         r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
     }
     if let Some(h) = hint {

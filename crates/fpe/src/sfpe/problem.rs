@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
-use crate::impact::{Impact, impact_sc_with};
+use crate::impact::{Impact, impact_sc};
 use crate::math::{atan, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
 
@@ -55,10 +55,8 @@ pub(super) struct Problem<'a> {
 impl Problem<'_> {
     /// The pre-impact state (with θ_z⁻ = 0) and the impact at x = (α, α_z), with the
     /// sines and cosines it took (each once, shared by eq. 21–24 and the caller's
-    /// re-check). θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z. Without `full`
-    /// the impact holds only the new pivot, the post-impact state and the energies after
-    /// ([`crate::impact::impact_sc_with`]).
-    pub(super) fn eval(&self, x: &Vector2<f64>, full: bool) -> Option<(SipState, Impact, Trig)> {
+    /// re-check). θ⁻ from eq. 22 inverted: tan θ = tan(α/2) / cos α_z.
+    pub(super) fn eval(&self, x: &Vector2<f64>) -> Option<(SipState, Impact, Trig)> {
         let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
         let th = atan(tan(0.5 * x.x) / cz).max(self.theta0);
         let (s, c) = sin_cos(th);
@@ -71,7 +69,7 @@ impl Problem<'_> {
         };
         // swing_leg_direction(α, α_z) from the same sines and cosines.
         let d = Vector3::new(-sa * cz, -sa * sz, ca);
-        let imp = impact_sc_with(self.sip, &pre, (s, c), &d, full)?;
+        let imp = impact_sc(self.sip, &pre, (s, c), &d)?;
         Some((pre, imp, Trig { s, c, sa, ca, cz }))
     }
 
@@ -92,14 +90,36 @@ impl Problem<'_> {
             return nan;
         };
         let l = sip.length;
+        // r_BG = R_y(θ⁻) (−sin α cos α_z, −sin α sin α_z, cos α) L.
+        let Some((u, rhs)) = self.post_impact(s, c, w, g, (-sa * cz * l, -sa * sz * l, ca * l))
+        else {
+            return nan;
+        };
+        let e = sip.upright_energy();
+        let te = 0.5 * u.dot(&rhs) + e * c;
+        Vector2::new((te - e) / e, rhs.y / self.kref)
+    }
+
+    /// The post-impact rates u⁺ = (ω⁺, γ⁺) (in the heading frame, ŷ″ = ẑ × r̂_BG,h) and
+    /// Sᵀ𝕄ν⁻ from sin θ⁻, cos θ⁻, the pre-impact rates and r_BG in the leg's heading-frame
+    /// coordinates before R_y(θ⁻) (m); `None` where P⁺ is singular.
+    #[inline(always)]
+    pub(super) fn post_impact(
+        &self,
+        s: f64,
+        c: f64,
+        w: f64,
+        g: f64,
+        (bx, by, bz): (f64, f64, f64),
+    ) -> Option<(Vector2<f64>, Vector2<f64>)> {
+        let sip = self.sip;
+        let l = sip.length;
         // Heading frame (θ_z⁻ = 0): R_y(θ⁻) takes leg-frame vectors to it, so with
         // a = R_yᵀ v the rotational terms vᵀ I_W w are aᵀ I_F b — no I_W to build.
         // The products with the zero components of r_AG = L (sin θ⁻, 0, cos θ⁻),
         // Ω⁻ = (0, ω, γ), ŷ″ = (ŷ″_x, ŷ″_y, 0) and ẑ are left out: the same sums to the
         // bit (x + 0 = x), a fifth fewer operations.
         let (sl, cl) = (s * l, c * l);
-        // r_BG = R_y(θ⁻) (−sin α cos α_z, −sin α sin α_z, cos α) L.
-        let (bx, by, bz) = (-sa * cz * l, -sa * sz * l, ca * l);
         let r_bg = Vector3::new(c * bx + s * bz, by, -s * bx + c * bz);
         // v⁻ = Ω⁻ × r_AG.
         let v_pre = Vector3::new(w * cl, g * sl, -(w * sl));
@@ -131,12 +151,8 @@ impl Problem<'_> {
             m * sv0.dot(&v_pre) + b.dot(&ia0),
             m * dot1(&v_pre) + b.dot(&ia1),
         );
-        let Some(u) = crate::impact::solve2(&p, &rhs) else {
-            return nan;
-        };
-        let e = sip.upright_energy();
-        let te = 0.5 * u.dot(&rhs) + e * c;
-        Vector2::new((te - e) / e, rhs.y / self.kref)
+        let u = crate::impact::solve2(&p, &rhs)?;
+        Some((u, rhs))
     }
 
     /// (θ_z⁻ − θ_z0, time to impact) by quadrature of γ/ω and 1/ω over θ.
@@ -188,7 +204,7 @@ mod tests {
             Vector2::new(0.5, 0.2),
             Vector2::new(0.7, -0.4),
         ] {
-            let (pre, imp, _) = p.eval(&x, true).unwrap();
+            let (pre, imp, _) = p.eval(&x).unwrap();
             let e = sip.upright_energy();
             let full = Vector2::new(
                 (imp.kinetic_after + sip.potential_energy(pre.theta) - e) / e,
@@ -342,6 +358,49 @@ mod tests {
             }
         }
         assert!(finite_points > 4 * 1500, "{finite_points}");
+    }
+
+    #[test]
+    fn heading_frame_omega_has_the_sign_of_the_full_omega_times_theta() {
+        // The verdict reads "heads for upright" as ω⁺ < 0 about ŷ″ = ẑ × r̂_BG
+        // (`post_impact`); the full impact signs θ⁺ and ŷ″ together. Over a grid of
+        // steps, forwards, sideways and back: ω⁺(heading) ω⁺θ⁺(full) > 0 wherever both
+        // are clear of zero, and the magnitudes agree.
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let now = SipState {
+            theta_z: 0.0,
+            theta: 0.15,
+            gamma: 0.4,
+            omega: 0.6,
+        };
+        let p = Problem {
+            sip: &sip,
+            t0: sip.total_energy(&now),
+            k0: sip.vertical_momentum(&now),
+            theta0: 0.15,
+            tan0: tan(0.15),
+            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
+        };
+        let (mut both_signs, mut n) = ([false; 2], 0);
+        for a in 0..=20 {
+            for z in 0..=20 {
+                let x = Vector2::new(0.3 + 0.035 * f64::from(a), -1.0 + 0.1 * f64::from(z));
+                let (pre, imp, Trig { s, c, sa, ca, cz }) = p.eval(&x).unwrap();
+                let l = sip.length;
+                let sz = libm::sin(x.y);
+                let bxyz = (-sa * cz * l, -sa * sz * l, ca * l);
+                let (u, _) = p.post_impact(s, c, pre.omega, pre.gamma, bxyz).unwrap();
+                let full = imp.post.omega * imp.post.theta;
+                if full.abs() > 1e-9 {
+                    assert!(u.x * full > 0.0, "{x:?}: {} vs {full}", u.x);
+                    assert!((u.x.abs() - imp.post.omega.abs()).abs() < 1e-9);
+                    both_signs[usize::from(u.x > 0.0)] = true;
+                    n += 1;
+                }
+            }
+        }
+        assert!(n > 400 && both_signs == [true, true], "{n} {both_signs:?}");
     }
 
     #[test]
