@@ -86,6 +86,17 @@ fn turning_point(sip: &Sip, t0: f64, k0: f64, theta0: f64) -> Option<f64> {
     Some(hi)
 }
 
+/// The tilt (rad) at which the closed-form flight from `now` (θ ≥ 0, ω < 0, total
+/// energy `t0`) begins its fall, without the quadrature of its time: 0 over the top,
+/// else the turning point — the θ of [`approach`]'s `Falls` up to the ε past the top.
+pub(super) fn fall_tilt(sip: &Sip, now: &SipState, t0: f64) -> Option<f64> {
+    let k0 = sip.vertical_momentum(now);
+    if radicand(sip, t0, k0, 0.0)?.0 > 0.0 {
+        return Some(0.0);
+    }
+    turning_point(sip, t0, k0, now.theta)
+}
+
 /// The closed-form flight from `now` (θ ≥ 0, ω < 0) to the start of the fall; `t0` is
 /// its total energy [`Sip::total_energy`] (J).
 pub(super) fn approach(sip: &Sip, now: &SipState, t0: f64) -> Option<Approach> {

@@ -170,13 +170,20 @@ fn solve_with(
         // after it either: whatever the approach gives — a fall, NotFalling — the verdict
         // is the planar FPE's. Not with a hint, whose update would differ from the full
         // solve's.
+        // Where 2θ is not short of α_lim, the fall starts at the turning point (or, over
+        // the top, at θ ≈ 0), which the first part of the closed-form flight gives
+        // without its quadrature.
         if m.verdict_only
             && hint.is_none()
             && t0 < sip.upright_energy() * (1.0 - APPROACH_ENERGY_MARGIN)
-            && 2.0 * now.theta < settings.alpha_limit(sip.length) - 0.05
         {
-            result.status = SfpeStatus::EnergyShort;
-            return Ok(result);
+            let short = settings.alpha_limit(sip.length) - 0.05;
+            if 2.0 * now.theta < short
+                || approach::fall_tilt(sip, now, t0).is_some_and(|th| 2.0 * th < short)
+            {
+                result.status = SfpeStatus::EnergyShort;
+                return Ok(result);
+            }
         }
         let closed = match rk4_step {
             None => approach::approach(sip, now, t0),
