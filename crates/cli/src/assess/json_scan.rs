@@ -221,6 +221,14 @@ impl<'a> Scan<'a> {
             let p = POW10[n.exp10.unsigned_abs() as usize];
             let x = if n.exp10 < 0 { m / p } else { m * p };
             if n.negative { -x } else { x }
+        } else if let Some(x) = n
+            .exact
+            .then(|| exact_decimal(n.mantissa, n.exp10))
+            .flatten()
+        {
+            // All digits in the u64 (the 17-digit numbers of a shortest round trip):
+            // rounded exactly in integer arithmetic, without parsing the text again.
+            if n.negative { -x } else { x }
         } else {
             // Eisel–Lemire with a correct fallback (core's parser, correctly rounded).
             n.text.parse::<f64>().ok()?
@@ -277,6 +285,58 @@ fn digits(rest: &[u8], mut j: usize, mut mantissa: u64, mut exact: bool) -> (usi
         j += 1;
     }
     (j, mantissa, exact)
+}
+
+/// 5^0 … 5^27: the powers of five below 2⁶⁴.
+static POW5: [u64; 28] = {
+    let mut t = [1u64; 28];
+    let mut i = 1;
+    while i < 28 {
+        t[i] = t[i - 1] * 5;
+        i += 1;
+    }
+    t
+};
+
+/// m·10^exp10 correctly rounded to the nearest double (ties to even), for
+/// −27 ≤ exp10 ≤ 19; `None` outside that range.
+///
+/// - exp10 ≥ 0: m·10^exp10 < 2⁶⁴·10¹⁹ < 2¹²⁸ is an exact `u128`, and Rust's `u128` to
+///   `f64` conversion rounds to nearest, ties to even.
+/// - exp10 = −k < 0: m·10⁻ᵏ = (m / 5ᵏ)·2⁻ᵏ. With d = 5ᵏ < 2⁶⁴ and m shifted left by s
+///   so that the quotient q = ⌊m·2ˢ / d⌋ has at least 56 bits, q's top 53 bits are the
+///   significand, the bits below them and the remainder r (a sticky bit) decide the
+///   rounding exactly, and the result is that significand times a power of two (a
+///   normal double: |m·10⁻ᵏ| ≥ 10⁻²⁷), so the multiplication is exact.
+pub(crate) fn exact_decimal(m: u64, exp10: i64) -> Option<f64> {
+    if m == 0 {
+        return Some(0.0);
+    }
+    if (0..=19).contains(&exp10) {
+        let p = 10u128.pow(exp10 as u32);
+        return Some((u128::from(m) * p) as f64);
+    }
+    let k = usize::try_from(-exp10).ok().filter(|&k| k <= 27)?;
+    let d = u128::from(*POW5.get(k)?);
+    let (bm, bd) = (64 - m.leading_zeros(), 128 - d.leading_zeros());
+    let s = (56 + bd).saturating_sub(bm);
+    let num = u128::from(m) << s;
+    let (q, r) = (num / d, num % d);
+    let mut extra = (128 - q.leading_zeros()) - 53;
+    let mut mant = q >> extra;
+    let rem = q & ((1u128 << extra) - 1);
+    let half = 1u128 << (extra - 1);
+    if rem > half || (rem == half && (r != 0 || mant & 1 == 1)) {
+        mant += 1;
+        if mant == 1 << 53 {
+            mant >>= 1;
+            extra += 1;
+        }
+    }
+    // mant·2^(extra − s − k); the exponent lies far inside the normal range.
+    let e2 = i64::from(extra) - i64::from(s) - k as i64;
+    let scale = f64::from_bits(((1023 + e2) as u64) << 52);
+    Some(mant as f64 * scale)
 }
 
 /// A scanned number.

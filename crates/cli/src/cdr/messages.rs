@@ -105,7 +105,7 @@ pub fn encode_joint_state(
 pub fn decode_body_state(msg: &[u8]) -> Result<BodyState, CdrError> {
     let mut r = CdrReader::new(msg)?;
     let stamp = r.stamp()?;
-    let _frame = r.string("header.frame_id")?;
+    r.skip_string("header.frame_id")?;
     let v = |a: [f64; 3]| Some(Vec3::new(a[0], a[1], a[2]));
     let com = v(r.vec3("com")?);
     let com_velocity = v(r.vec3("com_velocity")?);

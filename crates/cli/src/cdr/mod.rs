@@ -143,6 +143,26 @@ impl<'a> CdrReader<'a> {
     /// # Errors
     /// [`CdrError::Truncated`], [`CdrError::BadString`].
     pub fn string(&mut self, field: &'static str) -> Result<&'a str, CdrError> {
+        let text = self.string_bytes(field)?;
+        std::str::from_utf8(text).map_err(|_| CdrError::BadString(field))
+    }
+
+    /// A `string` that is only checked, not kept (the `frame_id` poise ignores): the
+    /// errors of [`CdrReader::string`]; ASCII text is checked without the UTF-8 decoder.
+    ///
+    /// # Errors
+    /// [`CdrError::Truncated`], [`CdrError::BadString`].
+    pub fn skip_string(&mut self, field: &'static str) -> Result<(), CdrError> {
+        let text = self.string_bytes(field)?;
+        if text.is_ascii() || std::str::from_utf8(text).is_ok() {
+            Ok(())
+        } else {
+            Err(CdrError::BadString(field))
+        }
+    }
+
+    /// The bytes of a `string` before its NUL.
+    fn string_bytes(&mut self, field: &'static str) -> Result<&'a [u8], CdrError> {
         let len = usize::try_from(self.u32(field)?).map_err(|_| CdrError::BadLength(field))?;
         let end = self
             .pos
@@ -154,12 +174,11 @@ impl<'a> CdrReader<'a> {
         })?;
         self.pos = end;
         // ROS 2 writes the NUL; an empty string is length 1 ("\0"), but accept length 0 too.
-        let text = match bytes.split_last() {
-            None => &[][..],
-            Some((0, rest)) => rest,
-            Some(_) => return Err(CdrError::BadString(field)),
-        };
-        std::str::from_utf8(text).map_err(|_| CdrError::BadString(field))
+        match bytes.split_last() {
+            None => Ok(&[][..]),
+            Some((0, rest)) => Ok(rest),
+            Some(_) => Err(CdrError::BadString(field)),
+        }
     }
 
     /// A sequence length, checked against the bytes left (each element ≥ `min_size` bytes).
@@ -195,19 +214,23 @@ impl<'a> CdrReader<'a> {
         // (the hot path of BodyState logs); a short message takes the field-by-field
         // path, which says exactly where it stops.
         let aligned = self.pos.next_multiple_of(8);
-        if let Some(b) = self.body.get(aligned..aligned.saturating_add(24)) {
-            let at = |i: usize| {
+        if let Some(b) = self
+            .body
+            .get(aligned..aligned.saturating_add(24))
+            .and_then(|b| <&[u8; 24]>::try_from(b).ok())
+        {
+            // A fixed-size array: no bounds checks left, one byte-order branch.
+            let word = |i: usize| {
                 let mut x = [0u8; 8];
-                x.copy_from_slice(&b[i..i + 8]);
-                if self.little {
-                    f64::from_le_bytes(x)
-                } else {
-                    f64::from_be_bytes(x)
-                }
+                x.copy_from_slice(b.get(i * 8..i * 8 + 8).unwrap_or(&[0; 8]));
+                u64::from_le_bytes(x)
             };
-            let v = [at(0), at(8), at(16)];
+            let mut v = [word(0), word(1), word(2)];
+            if !self.little {
+                v = v.map(u64::swap_bytes);
+            }
             self.pos = aligned + 24;
-            return Ok(v);
+            return Ok(v.map(f64::from_bits));
         }
         Ok([self.f64(field)?, self.f64(field)?, self.f64(field)?])
     }

@@ -7,20 +7,26 @@ use std::io;
 
 use super::write::Compression;
 
-/// LZ4 acceleration of the default level: on verdict chunks (CDR verdicts and the 30 Hz
-/// scene) it compresses ~1.3x faster than acceleration 1 for ~3 % more bytes (ratio
-/// 2.37 against 2.44; `lz4 -b1 --fast=4` on a 53 MB uncompressed verdict file: 863 MB/s
-/// against 655 MB/s). The blocks are ordinary LZ4 blocks: every decoder reads them.
+/// LZ4 acceleration of the default level. With 64 KiB blocks ([`LZ4_BLOCK_MAX`]) it
+/// compresses a verdict chunk (CDR verdicts and the 30 Hz scene) in ~60 % of the time of
+/// acceleration 1 with 4 MiB blocks, for ~2 % more bytes: `poise assess` of 10⁶
+/// generated CDR samples took 1.56–1.59 CPU s against 1.79–1.81 s (shared machine, 3
+/// runs each, same minute), writing 226.8 MB against 222.3 MB; acceleration 2: 1.61 s,
+/// 225.3 MB; 8: 1.59 s, 245.5 MB. The blocks are ordinary LZ4 blocks: every decoder
+/// reads them.
 pub(super) const LZ4_ACCELERATION: i32 = 4;
 
-/// Largest LZ4 frame block (block-size code 7), bytes.
-const LZ4_BLOCK_MAX: usize = 4 << 20;
+/// Largest LZ4 frame block (block-size code 4), bytes. Below 64 KiB liblz4 indexes
+/// positions with 16 bits, so its hash table holds twice the entries in the same cache
+/// (the block and the table stay in L1/L2): faster, for ~0.3 % more bytes than 4 MiB
+/// blocks (both at acceleration 1).
+const LZ4_BLOCK_MAX: usize = 64 << 10;
 
 /// LZ4 frame descriptor flags: version 01, independent blocks, no block checksums, no
 /// content size, no content checksum, no dictionary (LZ4 frame format §"FLG byte").
 const LZ4_FLG: u8 = 0b0110_0000;
-/// Block maximum size 4 MiB (LZ4 frame format §"BD byte").
-const LZ4_BD: u8 = 0b0111_0000;
+/// Block maximum size 64 KiB (LZ4 frame format §"BD byte": code 4).
+const LZ4_BD: u8 = 0b0100_0000;
 
 /// xxHash32 of a short (< 16 bytes) input with seed 0 (xxHash spec, "XXH32 algorithm",
 /// steps 1, 4, 5 and 6), for the frame header checksum.
@@ -179,8 +185,8 @@ mod tests {
 
     #[test]
     fn lz4_frames_decode_with_the_reference_decoder() {
-        // Compressible, incompressible (pseudo-random) and empty inputs; more than one
-        // 4 MiB block.
+        // Compressible, incompressible (pseudo-random) and empty inputs; many 64 KiB
+        // blocks.
         let mut noise = Vec::new();
         let mut x = 0x1234_5678u32;
         for _ in 0..1_200_000 {

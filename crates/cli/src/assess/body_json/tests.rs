@@ -225,3 +225,39 @@ fn edge_numbers_and_bad_inputs_agree_with_serde() {
     assert!(decode_body_state_json(extra.as_bytes()).is_ok());
     let _ = FootState::default();
 }
+
+proptest! {
+    /// The exact integer rounding of m·10^e equals core's correctly rounded parser, bit
+    /// for bit, over every u64 mantissa (17–20 digits and short ones) and its exponents.
+    #[test]
+    fn exact_decimal_rounding_is_cores_parser(
+        m in prop_oneof![any::<u64>(), 1u64 << 53..100_000_000_000_000_000, 0u64..1000],
+        e in -27i64..=19,
+    ) {
+        let want: f64 = format!("{m}e{e}").parse().expect("parses");
+        let got = crate::assess::json_scan::exact_decimal(m, e).expect("in range");
+        prop_assert_eq!(got.to_bits(), want.to_bits(), "{}e{}", m, e);
+    }
+}
+
+/// Ties and near-ties of the exact rounding: the halfway points between neighbouring
+/// doubles, written out in decimal, and one unit of the last digit either side.
+#[test]
+fn exact_decimal_rounds_halfway_cases_to_even() {
+    assert_eq!(crate::assess::json_scan::exact_decimal(5, -28), None);
+    assert_eq!(crate::assess::json_scan::exact_decimal(5, 20), None);
+    // 2^53 + 1 is halfway between 2^53 and 2^53 + 2: ties to even (2^53); +1 past it up.
+    let tie = (1u64 << 53) + 1;
+    for (m, e) in [(tie, 0), (tie * 10, -1), (tie * 1000, -3)] {
+        let got = crate::assess::json_scan::exact_decimal(m, e).expect("in range");
+        assert_eq!(got, 9_007_199_254_740_992.0, "{m}e{e}");
+    }
+    let got = crate::assess::json_scan::exact_decimal(tie * 1000 + 1, -3).expect("in range");
+    assert_eq!(got, 9_007_199_254_740_994.0);
+    // 0.1 + half an ulp of 0.1, in 20 digits, both sides.
+    for m in [1_000_000_000_000_000_055u64, 1_000_000_000_000_000_056] {
+        let want: f64 = format!("{m}e-19").parse().expect("parses");
+        let got = crate::assess::json_scan::exact_decimal(m, -19).expect("in range");
+        assert_eq!(got.to_bits(), want.to_bits(), "{m}");
+    }
+}
