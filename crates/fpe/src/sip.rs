@@ -21,10 +21,6 @@ use crate::math::{atan, cos, sin, sin_cos, sqrt, tan};
 /// Standard gravity g (m/s²), DESIGN.md §2.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
-/// Relative round-off below which the Routh radicand of [`Sip::rates_at`] counts as zero
-/// (16 ulps of the sum of its terms): a turning point computed from tan θ.
-const ROUND_OFF: f64 = 16.0 * f64::EPSILON;
-
 /// Parameters of one SIP: mass, pendulum length, central inertia in the leg frame F.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sip {
@@ -255,32 +251,13 @@ impl Sip {
         k0: f64,
         omega_sign: f64,
     ) -> Option<(f64, f64)> {
-        self.rates_at_sc_floored(s, c, t0, k0, omega_sign, false)
-    }
-
-    /// [`Sip::rates_at_sc`]; with `turning` a radicand negative by no more than its
-    /// round-off counts as zero (ω = 0): at a turning point the radicand vanishes, and
-    /// computed (θ from tan θ, c re-derived) it lands a few ulps of its terms either side.
-    pub(crate) fn rates_at_sc_floored(
-        &self,
-        s: f64,
-        c: f64,
-        t0: f64,
-        k0: f64,
-        omega_sign: f64,
-        turning: bool,
-    ) -> Option<(f64, f64)> {
         let m = self.mass_matrix_sc(s, c);
         let mgg = m[(1, 1)];
         if mgg <= 1e-300 {
             return None;
         }
         let meff = m[(0, 0)] - m[(0, 1)] * m[(0, 1)] / mgg;
-        let (pe, spin) = (self.upright_energy() * c, k0 * k0 / mgg);
-        let mut rhs = 2.0 * (t0 - pe) - spin;
-        if turning && rhs < 0.0 && rhs >= -ROUND_OFF * (2.0 * (t0.abs() + pe.abs()) + spin) {
-            rhs = 0.0;
-        }
+        let rhs = 2.0 * (t0 - self.upright_energy() * c) - k0 * k0 / mgg;
         if meff <= 0.0 || rhs < 0.0 || !rhs.is_finite() {
             return None;
         }

@@ -313,18 +313,8 @@ fn solve_falling(
     let mut a0 = 0.5 * (a_lo + a_hi);
     let mut r_a0 = None; // r(a0, 0) when already evaluated: the LM's first residual
     if root.is_none() {
-        let r1 = |a: f64| p.residual_planar(a, false);
-        let (mut r_lo, r_hi) = (r1(a_lo), r1(a_hi));
-        // A fall from a turning point: r(2θ₀, 0) is not finite by round-off alone. When
-        // it is positive read so, the bracket and Newton run as for any other fall; when
-        // that finds no root the LM runs as it did (from the midpoint).
-        let mut turning = false;
-        if fast && now.omega == 0.0 && !r_lo.x.is_finite() && r_hi.x < 0.0 {
-            let r = p.residual_planar(a_lo, true);
-            if r.x > 0.0 {
-                (r_lo, turning) = (r, true);
-            }
-        }
+        let r1 = |a: f64| p.residual_planar(a);
+        let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
         if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
         } else if r_lo.x <= 0.0 {
             (a0, r_a0) = (a_lo, Some(r_lo));
@@ -339,6 +329,9 @@ fn solve_falling(
                 && beyond(az)
             {
                 result.status = SfpeStatus::BeyondStepBound;
+                if let Some(h) = hint {
+                    h.clear(); // as after the LM's BeyondStepBound
+                }
                 return Ok(finish(Vector2::new(a_hi, 0.0), result));
             }
         } else {
@@ -352,9 +345,7 @@ fn solve_falling(
                 let j = Matrix2::from_columns(&[col0, col1]);
                 root = newton::newton(res, x, r1v, j, &search(COLD_BUDGET));
             }
-            if !turning {
-                a0 = b.estimate();
-            }
+            a0 = b.estimate();
         }
     }
     if let Some(root) = root {

@@ -10,17 +10,14 @@ impl Problem<'_> {
     /// [`Problem::residual`] at (α, 0) — the bracket along α — bit for bit, with the
     /// terms that α_z = 0 makes exactly zero left out (sin α_z = 0, cos α_z = 1, so
     /// r_BG and ŷ″ have no y and no x component: x·1 = x, x·0 = ±0 and x ± 0 = x).
-    /// With `turning` (a fall from a turning point, ω₀ = 0) the Routh radicand at
-    /// θ⁻ = θ₀, zero but computed a few ulps below it, reads as ω⁻ = 0, so r(2θ₀, 0) is
-    /// finite.
-    pub(super) fn residual_planar(&self, alpha: f64, turning: bool) -> Vector2<f64> {
+    pub(super) fn residual_planar(&self, alpha: f64) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
         let (sa, ca) = sin_cos(alpha);
         let t = (sa / (1.0 + ca)).max(self.tan0);
         let c = 1.0 / sqrt(1.0 + t * t);
         let s = t * c;
-        let Some((w, g)) = sip.rates_at_sc_floored(s, c, self.t0, self.k0, 1.0, turning) else {
+        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
             return nan;
         };
         let l = sip.length;

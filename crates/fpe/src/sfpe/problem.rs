@@ -219,54 +219,6 @@ mod tests {
     }
 
     #[test]
-    fn a_fall_from_a_turning_point_has_a_finite_residual_at_the_earliest_step() {
-        // ω₀ = 0 (the approach turned at θ₀): at α = 2θ₀, α_z = 0 the pre-impact state is
-        // the current one, so eq. 27–28 there follow from `impact()` on (θ₀, γ₀, ω = 0)
-        // directly — the full 6-D impulse form, not the lean residual. The lean residual
-        // re-derives θ⁻ from tan(α/2), and the radicand lands a few ulps below zero on
-        // some states (NaN); `residual_planar(·, true)` must be finite on all and match.
-        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
-        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
-        let e = sip.upright_energy();
-        let kref = 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98);
-        let mut plain_nan = 0;
-        for n in 0..200 {
-            let theta0 = 0.02 + 0.001 * f64::from(n);
-            let now = SipState {
-                theta_z: 0.0,
-                theta: theta0,
-                gamma: 0.5 - 0.005 * f64::from(n),
-                omega: 0.0,
-            };
-            let p = Problem {
-                sip: &sip,
-                t0: sip.total_energy(&now),
-                k0: sip.vertical_momentum(&now),
-                theta0,
-                tan0: tan(theta0),
-                kref,
-            };
-            let x = Vector2::new(2.0 * theta0, 0.0);
-            let imp = crate::impact(&sip, &now, x.x, 0.0).unwrap();
-            let full = Vector2::new(
-                (imp.kinetic_after + sip.potential_energy(theta0) - e) / e,
-                imp.vertical_momentum_after / kref,
-            );
-            let r = p.residual_planar(x.x, true);
-            // ω⁻ = √(radicand/M_eff) turns a radicand of round-off size (~1e-13 J) into
-            // ω⁻ ~ 1e-8 rad/s where it lands above zero: agreement to 1e-9, not 1e-12.
-            assert!((r - full).amax() < 1e-9, "θ₀ {theta0}: {r:?} vs {full:?}");
-            let plain = p.residual(&x);
-            if plain.x.is_nan() {
-                plain_nan += 1;
-            } else {
-                assert_eq!(plain, r, "the floor only acts below zero");
-            }
-        }
-        assert!(plain_nan > 0, "the round-off case is exercised");
-    }
-
-    #[test]
     fn planar_residual_is_the_residual_at_zero_yaw_bit_for_bit() {
         // The bracket's residual leaves out the terms α_z = 0 zeroes; it must be the
         // general residual at (α, 0) exactly, over α in the box for assorted states.
@@ -297,7 +249,7 @@ mod tests {
                 let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(k) / 1000.0;
                 let (a, b) = (
                     p.residual(&Vector2::new(alpha, 0.0)),
-                    p.residual_planar(alpha, false),
+                    p.residual_planar(alpha),
                 );
                 if a.x.is_nan() {
                     assert!(b.x.is_nan());
