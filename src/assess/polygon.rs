@@ -33,7 +33,8 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     for f in &s.feet {
         let loaded = f.contact.loaded().unwrap_or(!any_known);
         if loaded {
-            for p in foot_points(f, subject) {
+            let (points, count) = foot_points(f, subject);
+            for &p in points.iter().take(count) {
                 if let Some(slot) = pts.get_mut(n) {
                     *slot = p;
                     n += 1;
@@ -45,7 +46,8 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     let _ = support.update_hull(pts.get(..n).unwrap_or(&[]));
 }
 
-fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
+/// The ground points of one foot and how many there are (5 with markers, 4 without).
+fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) {
     let cop = f.cop.xy();
     let toe = f.toe.map(|t| t.xy());
     let heel = f.heel.map(|h| h.xy());
@@ -63,18 +65,24 @@ fn foot_points(f: &FootSample, subject: &Subject) -> [Vector2<f64>; 5] {
     match (heel, f.mt1, f.mt5, toe) {
         (Some(h), Some(m1), Some(m5), Some(t)) => {
             let hw = 0.6 * half_w;
-            [h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t]
+            ([h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t], 5)
         }
         _ => {
+            // The four corners only: the CoP lies inside (on the front edge when
+            // cop_to_toe = 0), so it is never a hull vertex and the hull without it is
+            // the same, in fewer steps (tests/support_polygon.rs).
             let back = cop - axis * subject.heel_to_cop;
             let front = cop + axis * subject.cop_to_toe;
-            [
-                back + lateral * half_w,
-                back - lateral * half_w,
-                front + lateral * half_w,
-                front - lateral * half_w,
-                cop,
-            ]
+            (
+                [
+                    back + lateral * half_w,
+                    back - lateral * half_w,
+                    front + lateral * half_w,
+                    front - lateral * half_w,
+                    cop,
+                ],
+                4,
+            )
         }
     }
 }
