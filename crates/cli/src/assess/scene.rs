@@ -262,6 +262,7 @@ pub struct SceneWriter {
     bos: Vec<Xyz>,
     support: Vec<Xyz>,
     outline: Vec<Vector2<f64>>,
+    styles: json::Styles,
     /// Tests: the same update by serde_json, to compare.
     #[cfg(test)]
     check: Option<Vec<u8>>,
@@ -372,7 +373,7 @@ impl SceneWriter {
                 ),
             ],
         };
-        json::update(&update, out);
+        json::update(&update, out, &mut self.styles);
         #[cfg(test)]
         if let Some(serde) = self.check.as_mut() {
             serde.clear();

@@ -9,15 +9,45 @@ use super::{Entity, LinePrim, Pose, Rgba, SceneUpdate, SpherePrim, Xyz};
 use crate::schema::Time;
 use crate::verdict::json::Json;
 
+/// The texts of the constant tails of spheres (size and colour) and of line colours, by
+/// the bits of their numbers: a scene draws the same few styles over and over, so each
+/// is formatted once and then copied.
+#[derive(Default)]
+pub(super) struct Styles {
+    entries: Vec<([u64; 8], core::ops::Range<usize>)>,
+    text: Vec<u8>,
+}
+
+/// Styles kept at most (a scene has ~10 sphere kinds times 5 class colours, 3 lines).
+const MAX_STYLES: usize = 64;
+
+impl Styles {
+    /// Writes the text of `key`: the cached copy, or what `fresh` writes (then cached).
+    fn write(&mut self, j: &mut Json<'_>, key: [u64; 8], fresh: impl FnOnce(&mut Json<'_>)) {
+        if let Some((_, r)) = self.entries.iter().find(|(k, _)| *k == key) {
+            j.raw(self.text.get(r.clone()).unwrap_or_default());
+            return;
+        }
+        let from = j.out.len();
+        fresh(j);
+        if self.entries.len() < MAX_STYLES {
+            let start = self.text.len();
+            self.text
+                .extend_from_slice(j.out.get(from..).unwrap_or_default());
+            self.entries.push((key, start..self.text.len()));
+        }
+    }
+}
+
 /// Appends `u` to `out`.
-pub(super) fn update(u: &SceneUpdate<'_>, out: &mut Vec<u8>) {
+pub(super) fn update(u: &SceneUpdate<'_>, out: &mut Vec<u8>, styles: &mut Styles) {
     let mut j = Json::new(out);
     j.raw(b"{\"deletions\":[],\"entities\":[");
     for (i, e) in u.entities.iter().enumerate() {
         if i > 0 {
             j.raw(b",");
         }
-        entity(&mut j, e);
+        entity(&mut j, e, styles);
     }
     j.raw(b"]}");
 }
@@ -77,17 +107,21 @@ fn color(j: &mut Json<'_>, c: Rgba) {
     j.raw(b"}");
 }
 
-fn sphere(j: &mut Json<'_>, s: &SpherePrim) {
+fn sphere(j: &mut Json<'_>, s: &SpherePrim, styles: &mut Styles) {
     j.raw(b"{\"pose\":");
     pose(j, s.pose);
-    j.raw(b",\"size\":");
-    xyz(j, s.size);
-    j.raw(b",\"color\":");
-    color(j, s.color);
-    j.raw(b"}");
+    let (z, c) = (s.size, s.color);
+    let key = [0.0, z.x, z.y, z.z, c.r, c.g, c.b, c.a].map(f64::to_bits);
+    styles.write(j, key, |j| {
+        j.raw(b",\"size\":");
+        xyz(j, z);
+        j.raw(b",\"color\":");
+        color(j, c);
+        j.raw(b"}");
+    });
 }
 
-fn line(j: &mut Json<'_>, l: &LinePrim<'_>) {
+fn line(j: &mut Json<'_>, l: &LinePrim<'_>, styles: &mut Styles) {
     j.raw(b"{\"type\":");
     j.uint(u32::from(l.kind));
     j.raw(b",\"pose\":");
@@ -105,12 +139,17 @@ fn line(j: &mut Json<'_>, l: &LinePrim<'_>) {
         }
         xyz(j, *p);
     }
-    j.raw(b"],\"color\":");
-    color(j, l.color);
-    j.raw(b",\"colors\":[],\"indices\":[]}");
+    let c = l.color;
+    // First word 1 for lines, 0 for spheres: a line colour never takes a sphere's text.
+    let key = [f64::from_bits(1), c.r, c.g, c.b, c.a, 0.0, 0.0, 0.0].map(f64::to_bits);
+    styles.write(j, key, |j| {
+        j.raw(b"],\"color\":");
+        color(j, c);
+        j.raw(b",\"colors\":[],\"indices\":[]}");
+    });
 }
 
-fn entity(j: &mut Json<'_>, e: &Entity<'_>) {
+fn entity(j: &mut Json<'_>, e: &Entity<'_>, styles: &mut Styles) {
     j.raw(b"{\"timestamp\":");
     time(j, e.timestamp);
     j.raw(b",\"frame_id\":");
@@ -139,14 +178,14 @@ fn entity(j: &mut Json<'_>, e: &Entity<'_>) {
         if i > 0 {
             j.raw(b",");
         }
-        sphere(j, s);
+        sphere(j, s, styles);
     }
     j.raw(b"],\"lines\":[");
     for (i, l) in e.lines.iter().enumerate() {
         if i > 0 {
             j.raw(b",");
         }
-        line(j, l);
+        line(j, l, styles);
     }
     j.raw(b"]}");
 }
