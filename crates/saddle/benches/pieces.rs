@@ -3,7 +3,8 @@
 //! (a batch of 1024 samples mostly runs inside one time slice, so these are robust on a
 //! loaded machine). Run twice: on 1024 different postures, where data-dependent branches
 //! are mispredicted, and on one posture repeated, where they are not; the difference is
-//! the cost of the branches.
+//! the cost of the branches. A third round runs the entry points on a real walking
+//! stream (frames in order) when `../shared/data` is there.
 //!
 //! `cargo bench -p poise-saddle --bench pieces`
 
@@ -46,12 +47,26 @@ fn main() {
         })
         .collect();
     let axes: Vec<_> = frames.iter().map(|f| f.0.x_axis).collect();
-    for round in 0..2 {
-        let inputs: Vec<SaddleInput> = if round == 0 {
-            inputs.clone()
-        } else {
-            vec![inputs[3]; 1024]
+    // A third round on a real walking stream, when the data is there.
+    let walk = common::walking(4096).filter(|w| w.len() > 1024);
+    let rounds = if walk.is_some() { 3 } else { 2 };
+    for round in 0..rounds {
+        let inputs: Vec<SaddleInput> = match (round, &walk) {
+            (0, _) => inputs.clone(),
+            (2, Some(w)) => w.clone(),
+            _ => vec![inputs[3]; 1024],
         };
+        if round == 2 {
+            // Only the whole entry points: the piece-wise rows below need bench postures.
+            eprintln!("-- real walking stream ({} frames in order)", inputs.len());
+            batches("SaddleSpace::margins", &inputs, |p| {
+                black_box(probe_margins(&space, p)).ok();
+            });
+            batches("SaddleSpace::evaluate", &inputs, |p| {
+                black_box(probe_evaluate(&space, p)).ok();
+            });
+            continue;
+        }
         let frames: Vec<_> = if round == 0 {
             frames.clone()
         } else {
@@ -94,9 +109,19 @@ fn main() {
             black_box(probe_margins(&space, p)).ok();
         });
         batches("SaddleSpace::evaluate", &inputs, |p| {
-            black_box(space.evaluate(p)).ok();
+            black_box(probe_evaluate(&space, p)).ok();
         });
     }
+}
+
+/// `evaluate` as one symbol: every round times the same machine code (inlined into
+/// each closure, its speed moved by ±10% with the code around it).
+#[inline(never)]
+pub fn probe_evaluate(
+    space: &SaddleSpace,
+    p: &SaddleInput,
+) -> Result<poise_saddle::SaddleState, poise_saddle::SaddleError> {
+    space.evaluate(p)
 }
 
 /// The hot path as one symbol, to read its machine code (`objdump -d -l` of the bench).

@@ -47,3 +47,41 @@ pub(crate) fn postures() -> Vec<SaddleInput> {
         })
         .collect()
 }
+
+/// The trial loader of the real-walking test, for [`walking`].
+#[allow(dead_code)] // `walking` uses only `load`, `trials` and `DATA`
+#[path = "../../tests/trial/mod.rs"]
+mod trial;
+
+/// Real walking, frames in order (so branches see a real stream): the first trials of
+/// `../shared/data/schreiber_moissenet_2019` (up to `max` samples), extrapolated CoPs
+/// (eq. B.2), pelvis CoM with a central-difference velocity, pendulums 0.57 × height
+/// (h_iF0, DESIGN §2). `None` (with a visible message) when the data is absent.
+#[allow(dead_code)] // used by pieces.rs only
+pub(crate) fn walking(max: usize) -> Option<Vec<SaddleInput>> {
+    let Some(paths) = trial::trials().filter(|p| !p.is_empty()) else {
+        eprintln!("SKIPPED: walking stream: {} not found", trial::DATA);
+        return None;
+    };
+    let mut out = Vec::with_capacity(max);
+    for path in paths {
+        let Ok(t) = trial::load(&path) else { continue };
+        let h = 0.57 * t.height;
+        for k in 1..t.com.len() - 1 {
+            if out.len() == max {
+                return Some(out);
+            }
+            let v = (t.com[k + 1] - t.com[k - 1]) * (0.5 * t.rate);
+            out.push(SaddleInput {
+                left: t.cop_left[k].xy(),
+                right: t.cop_right[k].xy(),
+                h_left: h,
+                h_right: h,
+                com: t.com[k],
+                com_velocity: v,
+                mass: t.mass,
+            });
+        }
+    }
+    Some(out)
+}
