@@ -20,9 +20,10 @@ mod finish;
 mod newton;
 mod planar;
 mod problem;
+mod start;
 mod types;
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::{self, LmStatus};
@@ -32,21 +33,9 @@ use finish::finish;
 use problem::Problem;
 pub use types::{SfpeHint, SfpeResult, SfpeSettings, SfpeStatus, SfpeStep};
 
-/// A warm start is tried when the previous root's residual is at most this (‖r‖∞,
-/// dimensionless): the new problem is close to the previous one.
-const WARM_RESIDUAL: f64 = 0.05;
-/// Newton–Broyden iterations allowed from a warm start before the cold path runs.
-const WARM_BUDGET: u32 = 6;
-/// … and from the cold start, before the LM runs.
-const COLD_BUDGET: u32 = 8;
 /// Relative margin below m g L of the total energy for the verdict's EnergyShort before
 /// the flight to the fall (covers the 20 ms RK4 fallback's energy drift over ≤ 1.5 s).
 const APPROACH_ENERGY_MARGIN: f64 = 1e-3;
-/// Illinois steps along α before the cold Newton–Broyden start (and the LM's start, as
-/// sessions 1–2). Fewer (4–5) would save ≈ 0.3k instructions a call, but Newton then
-/// lands on the other root of a two-root state more often (223 of 50k random states
-/// moved ≥ 1 mm against 38) and agrees less often with the reference's root.
-const ILLINOIS: u32 = 6;
 
 /// Runs the SFPE from the state `now` of the SIP `sip` (θ ≥ 0, θ_z towards the COG).
 /// A COG moving towards the pivot (ω < 0) is first flown on until it falls away (over
@@ -278,74 +267,25 @@ fn solve_falling(
     }
     let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
     let tol = settings.lm.tolerance;
-    let search = |budget| newton::Search {
-        lo,
-        hi,
-        tolerance: tol,
-        budget,
-    };
     let res = |x: &Vector2<f64>| p.residual(x);
-    let fd = settings.lm.fd_step;
     // Warm start: the caller's previous root, Newton–Broyden from its Jacobian.
-    let mut root = None;
-    let mut warm_from = None;
-    if fast
-        && let Some(h) = hint.as_deref()
-        && let Some(x) = h.start()
-    {
-        let r = res(&x);
-        if r.amax() <= WARM_RESIDUAL {
-            let j = h.jacobian().unwrap_or_else(|| {
-                Matrix2::from_columns(&[
-                    newton::fd_column(res, &x, &r, 0, fd, a_hi),
-                    newton::fd_column(res, &x, &r, 1, fd, az),
-                ])
-            });
-            root = newton::newton(res, x, r, j, &search(WARM_BUDGET));
-            warm_from = root.and(h.root());
-        }
+    let (mut root, mut warm_from) = (None, None);
+    if fast && let Some(h) = hint.as_deref() {
+        (root, warm_from) = start::warm(&p, h, lo, hi, &settings.lm);
     }
-    // Cold start: eq. 27 along α at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by a
-    // few Illinois steps; then Newton–Broyden from the last of them (the α column of the
-    // Jacobian from its last secant, the α_z column by one forward difference). Where
-    // that does not converge inside the box, the bounded LM from the Illinois estimate
-    // decides (and names the status), as before.
     let mut a0 = 0.5 * (a_lo + a_hi);
     let mut r_a0 = None; // r(a0, 0) when already evaluated: the LM's first residual
     if root.is_none() {
-        let r1 = |a: f64| p.residual_planar(a);
-        let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
-        if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
-        } else if r_lo.x <= 0.0 {
-            (a0, r_a0) = (a_lo, Some(r_lo));
-        } else if r_hi.x >= 0.0 {
-            (a0, r_a0) = (a_hi, Some(r_hi));
-            let x_hi = Vector2::new(a_hi, 0.0);
-            let beyond = |z: f64| res(&Vector2::new(a_hi, z.clamp(-az, az))).x > tol;
-            if fast
-                && r_hi.x > tol
-                && beyond(-newton::fd_column(res, &x_hi, &r_hi, 1, fd, az).y.recip() * r_hi.y)
-                && beyond(-az)
-                && beyond(az)
-            {
+        match start::cold(&p, lo, hi, &settings.lm, fast) {
+            start::Cold::Root(r) => root = Some(r),
+            start::Cold::Beyond => {
                 result.status = SfpeStatus::BeyondStepBound;
                 if let Some(h) = hint {
                     h.clear(); // as after the LM's BeyondStepBound
                 }
                 return Ok(finish(Vector2::new(a_hi, 0.0), result));
             }
-        } else {
-            let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
-            b.run(r1, ILLINOIS);
-            if fast {
-                let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
-                let x = Vector2::new(a1, 0.0);
-                let col0 = (r1v - r2v) / (a1 - a2);
-                let col1 = newton::fd_column(res, &x, &r1v, 1, fd, az);
-                let j = Matrix2::from_columns(&[col0, col1]);
-                root = newton::newton(res, x, r1v, j, &search(COLD_BUDGET));
-            }
-            a0 = b.estimate();
+            start::Cold::Lm(a, r) => (a0, r_a0) = (a, r),
         }
     }
     if let Some(root) = root {

@@ -1,0 +1,121 @@
+//! The starts of the solve: warm (the caller's previous root) and cold (eq. 27 along α
+//! at α_z = 0, bracketed on [2θ₀, α_lim] and narrowed by Illinois steps, then
+//! Newton–Broyden from the last of them), each in its own frame so that their locals
+//! are not on the stack under the answer's evaluation (the firmware's tick bound).
+
+use nalgebra::{Matrix2, Vector2};
+
+use super::problem::Problem;
+use super::{SfpeHint, bracket, newton};
+use crate::lm::LmSettings;
+
+/// A warm start is tried when the previous root's residual is at most this (‖r‖∞,
+/// dimensionless): the new problem is close to the previous one.
+const WARM_RESIDUAL: f64 = 0.05;
+/// Newton–Broyden iterations allowed from a warm start before the cold path runs.
+const WARM_BUDGET: u32 = 6;
+/// … and from the cold start, before the LM runs.
+const COLD_BUDGET: u32 = 8;
+/// Illinois steps along α before the cold Newton–Broyden start (and the LM's start, as
+/// sessions 1–2). Fewer (4–5) would save ≈ 0.3k instructions a call, but Newton then
+/// lands on the other root of a two-root state more often (223 of 50k random states
+/// moved ≥ 1 mm against 38) and agrees less often with the reference's root.
+const ILLINOIS: u32 = 6;
+
+/// What the cold start found.
+pub(super) enum Cold {
+    /// A root inside the box.
+    Root(newton::Root),
+    /// r₂₇ > tol at α_lim for α_z = 0, ±α_z,max and where eq. 28 vanishes to first
+    /// order: BeyondStepBound without the LM.
+    Beyond,
+    /// Neither: the LM decides, from (α, 0) with r there when already evaluated.
+    Lm(f64, Option<Vector2<f64>>),
+}
+
+/// The box [lo, hi] and stopping rule for Newton–Broyden with `budget` iterations.
+fn search(lo: Vector2<f64>, hi: Vector2<f64>, s: &LmSettings, budget: u32) -> newton::Search {
+    newton::Search {
+        lo,
+        hi,
+        tolerance: s.tolerance,
+        budget,
+    }
+}
+
+/// Newton–Broyden from the hint's start (and its Jacobian, else forward differences)
+/// when its residual is small: the root and the hint's root it came from.
+#[inline(never)]
+pub(super) fn warm(
+    p: &Problem<'_>,
+    h: &SfpeHint,
+    lo: Vector2<f64>,
+    hi: Vector2<f64>,
+    s: &LmSettings,
+) -> (Option<newton::Root>, Option<Vector2<f64>>) {
+    let res = |x: &Vector2<f64>| p.residual(x);
+    let Some(x) = h.start() else {
+        return (None, None);
+    };
+    let r = res(&x);
+    if r.amax() <= WARM_RESIDUAL {
+        let j = h.jacobian().unwrap_or_else(|| {
+            Matrix2::from_columns(&[
+                newton::fd_column(res, &x, &r, 0, s.fd_step, hi.x),
+                newton::fd_column(res, &x, &r, 1, s.fd_step, hi.y),
+            ])
+        });
+        let root = newton::newton(res, x, r, j, &search(lo, hi, s, WARM_BUDGET));
+        return (root, root.and(h.root()));
+    }
+    (None, None)
+}
+
+/// The cold start on the box [lo, hi] (α from 2θ₀ to α_lim, |α_z| ≤ α_z,max); without
+/// `fast` (the reference) only the bracket and the LM's start.
+#[inline(never)]
+pub(super) fn cold(
+    p: &Problem<'_>,
+    lo: Vector2<f64>,
+    hi: Vector2<f64>,
+    s: &LmSettings,
+    fast: bool,
+) -> Cold {
+    let (a_lo, a_hi, az) = (lo.x, hi.x, hi.y);
+    let (tol, fd) = (s.tolerance, s.fd_step);
+    let res = |x: &Vector2<f64>| p.residual(x);
+    let r1 = |a: f64| p.residual_planar(a);
+    let (r_lo, r_hi) = (r1(a_lo), r1(a_hi));
+    if !(r_lo.x.is_finite() && r_hi.x.is_finite()) {
+        return Cold::Lm(0.5 * (a_lo + a_hi), None);
+    }
+    if r_lo.x <= 0.0 {
+        return Cold::Lm(a_lo, Some(r_lo));
+    }
+    if r_hi.x >= 0.0 {
+        let x_hi = Vector2::new(a_hi, 0.0);
+        let beyond = |z: f64| res(&Vector2::new(a_hi, z.max(-az).min(az))).x > tol;
+        if fast
+            && r_hi.x > tol
+            && beyond(-newton::fd_column(res, &x_hi, &r_hi, 1, fd, az).y.recip() * r_hi.y)
+            && beyond(-az)
+            && beyond(az)
+        {
+            return Cold::Beyond;
+        }
+        return Cold::Lm(a_hi, Some(r_hi));
+    }
+    let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
+    b.run(r1, ILLINOIS);
+    if fast {
+        let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
+        let x = Vector2::new(a1, 0.0);
+        let col0 = (r1v - r2v) / (a1 - a2);
+        let col1 = newton::fd_column(res, &x, &r1v, 1, fd, az);
+        let j = Matrix2::from_columns(&[col0, col1]);
+        if let Some(root) = newton::newton(res, x, r1v, j, &search(lo, hi, s, COLD_BUDGET)) {
+            return Cold::Root(root);
+        }
+    }
+    Cold::Lm(b.estimate(), None)
+}
