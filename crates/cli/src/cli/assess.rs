@@ -48,7 +48,7 @@ pub struct AssessArgs {
     #[arg(long)]
     pub no_scene: bool,
     /// Chunk compression of the output MCAP. Per 10^6 CDR verdicts with the 30 Hz scene:
-    /// lz4 ~220 MB; zstd ~115 MB, ~1.5x the CPU time of lz4; none ~530 MB, ~0.7x.
+    /// lz4 ~227 MB; zstd ~113 MB, ~1.8x the CPU time of lz4; none ~530 MB, ~0.8x.
     #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
     /// Compression level (0: the default, for lz4 its fast mode at acceleration 4; zstd 1-22;
