@@ -192,6 +192,18 @@ impl Sip {
         m[(1, 0)] * st.omega + m[(1, 1)] * st.gamma
     }
 
+    /// ([`Sip::total_energy`], [`Sip::vertical_momentum`]) of `st` (J, kg m²/s) from one
+    /// sin/cos and one M(θ): the same bits as the two apart (libm's sincos is its sin and
+    /// cos).
+    #[must_use]
+    pub(crate) fn energy_and_momentum(&self, st: &SipState) -> (f64, f64) {
+        let (s, c) = sin_cos(st.theta);
+        let m = self.mass_matrix_sc(s, c);
+        let u = Vector2::new(st.omega, st.gamma);
+        let te = 0.5 * u.dot(&(m * u)) + self.mass * self.gravity * self.length * c;
+        (te, m[(1, 0)] * st.omega + m[(1, 1)] * st.gamma)
+    }
+
     /// COG relative to the pivot (m): L (sin θ cos θ_z, sin θ sin θ_z, cos θ).
     #[must_use]
     pub fn cog(&self, theta_z: f64, theta: f64) -> Vector3<f64> {
@@ -316,6 +328,24 @@ pub fn landing_alpha(theta: f64, alpha_z: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn energy_and_momentum_are_the_two_apart_to_the_bit() {
+        let i = Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        let p = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        for k in 0..=2000 {
+            let x = f64::from(k);
+            let st = SipState {
+                theta_z: 0.0,
+                theta: 1.2 * x / 2000.0,
+                gamma: libm::sin(0.37 * x),
+                omega: libm::cos(0.11 * x) * 2.0,
+            };
+            let (te, kg) = p.energy_and_momentum(&st);
+            assert_eq!(te.to_bits(), p.total_energy(&st).to_bits(), "{st:?}");
+            assert_eq!(kg.to_bits(), p.vertical_momentum(&st).to_bits(), "{st:?}");
+        }
+    }
 
     fn sip() -> Sip {
         let i = Matrix3::new(11.0, 0.4, 0.7, 0.4, 12.0, -0.3, 0.7, -0.3, 1.5);

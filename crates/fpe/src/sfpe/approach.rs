@@ -87,20 +87,19 @@ fn turning_point(sip: &Sip, t0: f64, k0: f64, theta0: f64) -> Option<f64> {
 }
 
 /// The tilt (rad) at which the closed-form flight from `now` (θ ≥ 0, ω < 0, total
-/// energy `t0`) begins its fall, without the quadrature of its time: 0 over the top,
+/// energy and vertical momentum `(t0, k0)`) begins its fall, without the quadrature of its time: 0 over the top,
 /// else the turning point — the θ of [`approach`]'s `Falls` up to the ε past the top.
-pub(super) fn fall_tilt(sip: &Sip, now: &SipState, t0: f64) -> Option<f64> {
-    let k0 = sip.vertical_momentum(now);
+pub(super) fn fall_tilt(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Option<f64> {
     if radicand(sip, t0, k0, 0.0)?.0 > 0.0 {
         return Some(0.0);
     }
     turning_point(sip, t0, k0, now.theta)
 }
 
-/// The closed-form flight from `now` (θ ≥ 0, ω < 0) to the start of the fall; `t0` is
-/// its total energy [`Sip::total_energy`] (J).
-pub(super) fn approach(sip: &Sip, now: &SipState, t0: f64) -> Option<Approach> {
-    let k0 = sip.vertical_momentum(now);
+/// The closed-form flight from `now` (θ ≥ 0, ω < 0) to the start of the fall; `(t0, k0)`
+/// are its total energy and vertical momentum ([`Sip::energy_and_momentum`], J and
+/// kg m²/s).
+pub(super) fn approach(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Option<Approach> {
     let (f0, _) = radicand(sip, t0, k0, 0.0)?;
     let over_top = f0 > 0.0;
     let end = if over_top {
@@ -206,7 +205,8 @@ mod tests {
                 gamma,
                 omega,
             };
-            let Some(Approach::Falls(sip2, st, t)) = approach(&p, &now, p.total_energy(&now))
+            let Some(Approach::Falls(sip2, st, t)) =
+                approach(&p, &now, p.energy_and_momentum(&now))
             else {
                 panic!("{now:?}: no fall");
             };
@@ -249,7 +249,7 @@ mod tests {
         // The closed form either sees the wait exceed 1.5 s or leaves this near-double
         // root to RK4; the SFPE says "not falling" either way.
         assert!(!matches!(
-            approach(&p, &now, p.total_energy(&now)),
+            approach(&p, &now, p.energy_and_momentum(&now)),
             Some(Approach::Falls(..))
         ));
         let r = super::super::solve(&p, &now, &super::super::SfpeSettings::default()).unwrap();

@@ -150,7 +150,7 @@ fn solve_with(
         // Moving towards the pivot: fly on until it falls away, over the top or back
         // (closed form, else RK4 20 ms, ≤ 1.5 s), then solve from there; the wait joins
         // time_to_impact.
-        let t0 = sip.total_energy(now);
+        let (t0, k0) = sip.energy_and_momentum(now);
         // The energy bound of `solve_falling` before the approach: the flight to the fall
         // conserves T₀ (to round-off in closed form; the RK4 fallback drifts, far less
         // than the margin APPROACH_ENERGY_MARGIN) and does not raise θ (it moves towards
@@ -168,14 +168,14 @@ fn solve_with(
         {
             let short = settings.alpha_limit(sip.length) - 0.05;
             if 2.0 * now.theta < short
-                || approach::fall_tilt(sip, now, t0).is_some_and(|th| 2.0 * th < short)
+                || approach::fall_tilt(sip, now, (t0, k0)).is_some_and(|th| 2.0 * th < short)
             {
                 result.status = SfpeStatus::EnergyShort;
                 return Ok(result);
             }
         }
         let closed = match rk4_step {
-            None => approach::approach(sip, now, t0),
+            None => approach::approach(sip, now, (t0, k0)),
             Some(_) => None,
         };
         let fall = match closed {
@@ -236,10 +236,11 @@ fn solve_falling(
         theta_z: 0.0,
         ..*now
     };
+    let (t0, k0) = sip.energy_and_momentum(&rest);
     let p = Problem {
         sip,
-        t0: sip.total_energy(&rest),
-        k0: sip.vertical_momentum(&rest),
+        t0,
+        k0,
         theta0: now.theta,
         tan0: tan(now.theta),
         kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
