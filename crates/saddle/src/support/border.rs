@@ -199,3 +199,23 @@ fn sign_mask(x: f64) -> u64 {
 fn pick(m: u64, a: f64, b: f64) -> f64 {
     f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_mask_after_adding_zero_is_exactly_less_than_zero() {
+        // −0 + 0 = +0 (round to nearest), so −0 is not "negative" — as `y < 0.0` says.
+        for y in [-0.0, 0.0, 1e-310, 2.5, f64::INFINITY] {
+            assert_eq!(sign_mask(y + 0.0), 0, "{y}");
+        }
+        for y in [-1e-310, -2.5, f64::NEG_INFINITY, -f64::MIN_POSITIVE] {
+            assert_eq!(sign_mask(y + 0.0), u64::MAX, "{y}");
+        }
+        // pick keeps every bit, −0 and NaN payloads included.
+        let nan = f64::from_bits(0x7ff8_0000_0000_1234);
+        assert_eq!(pick(u64::MAX, -0.0, nan).to_bits(), (-0.0_f64).to_bits());
+        assert_eq!(pick(0, -0.0, nan).to_bits(), nan.to_bits());
+    }
+}
