@@ -336,7 +336,8 @@ pub(crate) fn exact_decimal(m: u64, exp10: i64) -> Option<f64> {
     // mant·2^(extra − s − k); the exponent lies far inside the normal range.
     let e2 = i64::from(extra) - i64::from(s) - k as i64;
     let scale = f64::from_bits(((1023 + e2) as u64) << 52);
-    Some(mant as f64 * scale)
+    // mant < 2⁵⁴: through u64, one conversion instruction (not the u128 routine).
+    Some(mant as u64 as f64 * scale)
 }
 
 /// A scanned number.
