@@ -179,26 +179,36 @@ mod tests {
     use crate::sfpe::SfpeSettings;
     use crate::sip::STANDARD_GRAVITY;
 
+    /// The test SIP: 75 kg, 0.98 m, a full inertia tensor (kg m²).
+    fn test_sip() -> Sip {
+        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap()
+    }
+
+    /// The residual's problem for a fall from (θ, γ, ω) with θ_z = 0 (rad, rad/s).
+    fn problem_at(sip: &Sip, theta: f64, gamma: f64, omega: f64) -> Problem<'_> {
+        let now = SipState {
+            theta_z: 0.0,
+            theta,
+            gamma,
+            omega,
+        };
+        Problem {
+            sip,
+            t0: sip.total_energy(&now),
+            k0: sip.vertical_momentum(&now),
+            theta0: theta,
+            tan0: tan(theta),
+            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
+        }
+    }
+
     #[test]
     fn lean_residual_equals_the_full_impact() {
         // Two formulations of eq. 27–28: the lean heading-frame residual and the full
         // impact of `impact()` at the same (α, α_z).
-        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
-        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
-        let now = SipState {
-            theta_z: 0.0,
-            theta: 0.1,
-            gamma: 0.2,
-            omega: 0.7,
-        };
-        let p = Problem {
-            sip: &sip,
-            t0: sip.total_energy(&now),
-            k0: sip.vertical_momentum(&now),
-            theta0: 0.1,
-            tan0: tan(0.1),
-            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
-        };
+        let sip = test_sip();
+        let p = problem_at(&sip, 0.1, 0.2, 0.7);
         for x in [
             Vector2::new(0.3, 0.0),
             Vector2::new(0.5, 0.2),
@@ -222,8 +232,7 @@ mod tests {
     fn planar_residual_is_the_residual_at_zero_yaw_bit_for_bit() {
         // The bracket's residual leaves out the terms α_z = 0 zeroes; it must be the
         // general residual at (α, 0) exactly, over α in the box for assorted states.
-        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
-        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let sip = test_sip();
         let mut finite = 0;
         for (theta, gamma, omega) in [
             (0.1, 0.2, 0.7),
@@ -231,20 +240,7 @@ mod tests {
             (0.3, 0.0, 1.5),
             (0.2, 0.9, 0.0),
         ] {
-            let now = SipState {
-                theta_z: 0.0,
-                theta,
-                gamma,
-                omega,
-            };
-            let p = Problem {
-                sip: &sip,
-                t0: sip.total_energy(&now),
-                k0: sip.vertical_momentum(&now),
-                theta0: theta,
-                tan0: tan(theta),
-                kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
-            };
+            let p = problem_at(&sip, theta, gamma, omega);
             for k in 0..=1000 {
                 let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(k) / 1000.0;
                 let (a, b) = (
@@ -256,8 +252,8 @@ mod tests {
                     continue;
                 }
                 finite += 1;
-                assert_eq!(a.x.to_bits(), b.x.to_bits(), "{now:?} at α = {alpha}");
-                assert_eq!(a.y.to_bits(), b.y.to_bits(), "{now:?} at α = {alpha}");
+                assert_eq!(a.x.to_bits(), b.x.to_bits(), "({theta}, {gamma}, {omega}) at α = {alpha}");
+                assert_eq!(a.y.to_bits(), b.y.to_bits(), "({theta}, {gamma}, {omega}) at α = {alpha}");
             }
         }
         assert!(finite > 3500, "{finite}");
@@ -269,10 +265,8 @@ mod tests {
         // (Carnot: the impact only loses energy, §3), so r₂₇ ≤ (T₀ − mgL)/mgL. Brute
         // force over a 41 × 41 grid of the box for spinning, tilting and slow states,
         // each r₂₇ against the bound to round-off.
-        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
-        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
+        let sip = test_sip();
         let e = sip.upright_energy();
-        let kref = 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98);
         let states = [
             (0.1, 0.2, 0.7),
             (0.05, -0.6, 0.2),
@@ -281,22 +275,8 @@ mod tests {
         ];
         let mut finite_points = 0;
         for (theta, gamma, omega) in states {
-            let now = SipState {
-                theta_z: 0.0,
-                theta,
-                gamma,
-                omega,
-            };
-            let t0 = sip.total_energy(&now);
-            let p = Problem {
-                sip: &sip,
-                t0,
-                k0: sip.vertical_momentum(&now),
-                theta0: theta,
-                tan0: tan(theta),
-                kref,
-            };
-            let bound = (t0 - e) / e;
+            let p = problem_at(&sip, theta, gamma, omega);
+            let bound = (p.t0 - e) / e;
             for a in 0..=40 {
                 for z in 0..=40 {
                     let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(a) / 40.0;
@@ -304,7 +284,7 @@ mod tests {
                     let r = p.residual(&x);
                     if r.x.is_finite() {
                         finite_points += 1;
-                        assert!(r.x <= bound + 1e-13, "{now:?} at {x:?}: {} > {bound}", r.x);
+                        assert!(r.x <= bound + 1e-13, "({theta}, {gamma}, {omega}) at {x:?}: {} > {bound}", r.x);
                     }
                 }
             }
@@ -318,22 +298,8 @@ mod tests {
         // (`post_impact`); the full impact signs θ⁺ and ŷ″ together. Over a grid of
         // steps, forwards, sideways and back: ω⁺(heading) ω⁺θ⁺(full) > 0 wherever both
         // are clear of zero, and the magnitudes agree.
-        let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
-        let sip = Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap();
-        let now = SipState {
-            theta_z: 0.0,
-            theta: 0.15,
-            gamma: 0.4,
-            omega: 0.6,
-        };
-        let p = Problem {
-            sip: &sip,
-            t0: sip.total_energy(&now),
-            k0: sip.vertical_momentum(&now),
-            theta0: 0.15,
-            tan0: tan(0.15),
-            kref: 75.0 * 0.98 * sqrt(STANDARD_GRAVITY * 0.98),
-        };
+        let sip = test_sip();
+        let p = problem_at(&sip, 0.15, 0.4, 0.6);
         let (mut both_signs, mut n) = ([false; 2], 0);
         for a in 0..=20 {
             for z in 0..=20 {
