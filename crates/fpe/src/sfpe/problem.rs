@@ -252,8 +252,16 @@ mod tests {
                     continue;
                 }
                 finite += 1;
-                assert_eq!(a.x.to_bits(), b.x.to_bits(), "({theta}, {gamma}, {omega}) at α = {alpha}");
-                assert_eq!(a.y.to_bits(), b.y.to_bits(), "({theta}, {gamma}, {omega}) at α = {alpha}");
+                assert_eq!(
+                    a.x.to_bits(),
+                    b.x.to_bits(),
+                    "({theta}, {gamma}, {omega}) at α = {alpha}"
+                );
+                assert_eq!(
+                    a.y.to_bits(),
+                    b.y.to_bits(),
+                    "({theta}, {gamma}, {omega}) at α = {alpha}"
+                );
             }
         }
         assert!(finite > 3500, "{finite}");
@@ -284,7 +292,11 @@ mod tests {
                     let r = p.residual(&x);
                     if r.x.is_finite() {
                         finite_points += 1;
-                        assert!(r.x <= bound + 1e-13, "({theta}, {gamma}, {omega}) at {x:?}: {} > {bound}", r.x);
+                        assert!(
+                            r.x <= bound + 1e-13,
+                            "({theta}, {gamma}, {omega}) at {x:?}: {} > {bound}",
+                            r.x
+                        );
                     }
                 }
             }
