@@ -3,8 +3,9 @@
 //!
 //! `cargo run -p poise-fpe --release --example sfpe_walk -- [inputs.csv] [cold|warm]`
 //! (`verdicts`: also print each requirement, for diffing two builds)
-//! (no CSV: 20 000 samples of the synthetic walk, 10 ms apart; `random [n]`: n seeded
-//! random CoM states). `compare`: statuses and steps against the reference formulation. Instructions per SFPE
+//! (no CSV: 20 000 samples of the synthetic walk, 10 ms apart; `facade`: only those of
+//! them on which the Assessor asks, as it asks — the workload of the wheel's #8
+//! benchmark; `random [n]`: n seeded random CoM states). `compare`: statuses and steps against the reference formulation. Instructions per SFPE
 //! call: `valgrind --tool=callgrind` on it and read the inclusive cost of
 //! `poise_fpe::sfpe::solve` divided by its calls.
 
@@ -19,8 +20,10 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let csv = args.iter().skip(1).find(|a| a.ends_with(".csv"));
     let random = args.iter().position(|a| a == "random");
+    let as_asked = args.iter().any(|a| a == "facade");
     let inputs = match (csv, random) {
         (Some(p), _) => walk::from_csv(&std::fs::read_to_string(p).expect("read inputs")),
+        (None, None) if as_asked => walk::synthetic_as_the_facade_asks(20_000, 0.01),
         (None, Some(i)) => random_states(
             args.get(i + 1)
                 .and_then(|n| n.parse().ok())

@@ -50,6 +50,60 @@ pub fn synthetic(n: usize, dt: f64) -> Vec<WalkInput> {
         .collect()
 }
 
+/// The synthetic walk as the Assessor asks the advisor on it (the wheel's 10⁶-sample #8
+/// benchmark, `benches/walk.rs` of the facade): contacts unknown, so it is asked exactly
+/// when the XCoM is outside the saddle-space BoS (default settings, both legs the gait's
+/// leg length, 70 kg, 1.70 m), with the pivot on the foot nearer the XCoM and the heading
+/// of the horizontal CoM velocity — mostly real one-step solves, unlike [`synthetic`],
+/// which asks on every sample.
+pub fn synthetic_as_the_facade_asks(n: usize, dt: f64) -> Vec<WalkInput> {
+    let gs = poise_saddle::GaitSettings::default();
+    let traj = poise_saddle::ComTrajectory::new(gs).expect("gait settings");
+    let space = poise_saddle::SaddleSpace::new(poise_saddle::SaddleSettings::default())
+        .expect("saddle settings");
+    (0..n)
+        .filter_map(|i| {
+            let g = traj.sample(i as f64 * dt).ok()?;
+            let st = space
+                .evaluate(&poise_saddle::SaddleInput {
+                    left: g.left,
+                    right: g.right,
+                    h_left: gs.leg_length,
+                    h_right: gs.leg_length,
+                    com: g.com,
+                    com_velocity: g.com_velocity,
+                    mass: 70.0,
+                })
+                .ok()?;
+            if st.xcom_margin.distance >= 0.0 {
+                return None;
+            }
+            let (dl, dr) = (
+                (g.left - st.xcom).norm_squared(),
+                (g.right - st.xcom).norm_squared(),
+            );
+            let foot = if dl <= dr { g.left } else { g.right };
+            let v = g.com_velocity;
+            let heading = if v.x * v.x + v.y * v.y > 1e-6 {
+                libm::atan2(v.y, v.x)
+            } else {
+                0.0
+            };
+            Some(WalkInput {
+                input: StepInput {
+                    pivot: Vector3::new(foot.x, foot.y, 0.0),
+                    com: g.com,
+                    com_velocity: v,
+                    heading,
+                },
+                trial: 0,
+                mass: 70.0,
+                height: 1.70,
+            })
+        })
+        .collect()
+}
+
 /// Inputs from a CSV written by a local run of the Assessor (see the module docs).
 pub fn from_csv(text: &str) -> Vec<WalkInput> {
     text.lines()
