@@ -24,7 +24,7 @@ fn main() {
     let inputs = match (csv, random) {
         (Some(p), _) => walk::from_csv(&std::fs::read_to_string(p).expect("read inputs")),
         (None, None) if as_asked => walk::synthetic_as_the_facade_asks(20_000, 0.01),
-        (None, Some(i)) => random_states(
+        (None, Some(i)) => walk::random_states(
             args.get(i + 1)
                 .and_then(|n| n.parse().ok())
                 .unwrap_or(50_000),
@@ -149,36 +149,6 @@ fn compare_warm(inputs: &[walk::WalkInput]) {
         println!("  {k}: {n}");
     }
     println!("  max |Δα|, |Δα_z| (same root) {dx:.2e} rad, max |Δlanding| {dl:.2e} m");
-}
-
-/// Seeded random CoM states about a pivot at the origin: offset ≤ 0.3 m in any direction
-/// at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction, |v_z| ≤ 0.1 m/s.
-fn random_states(n: usize) -> Vec<walk::WalkInput> {
-    let mut seed: u64 = 0x5eed_f00d;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|_| {
-            let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
-            let z = 0.8 + 0.2 * next();
-            let vz = 0.2 * next() - 0.1;
-            walk::WalkInput {
-                input: poise_fpe::StepInput {
-                    pivot: nalgebra::Vector3::zeros(),
-                    com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), z),
-                    com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), vz),
-                    heading: 6.3 * next() - 3.15,
-                },
-                trial: 0,
-                mass: 70.0,
-                height: 1.70,
-            }
-        })
-        .collect()
 }
 
 /// Where the fall begins (the simulator holds the swing foot from its start): RK4 at

@@ -209,31 +209,6 @@ fn warm_start_finds_the_cold_root() {
     assert!(warm_roots > 500, "{warm_roots}");
 }
 
-/// The seeded random CoM states of `examples/sfpe_walk.rs random` (the same generator):
-/// offset ≤ 0.3 m at 0.8–1.0 m height, ≤ 1.5 m/s horizontal, |v_z| ≤ 0.1 m/s.
-fn random_inputs(n: usize) -> Vec<StepInput> {
-    let mut seed: u64 = 0x5eed_f00d;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..n)
-        .map(|_| {
-            let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
-            let z = 0.8 + 0.2 * next();
-            let vz = 0.2 * next() - 0.1;
-            StepInput {
-                pivot: nalgebra::Vector3::zeros(),
-                com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), z),
-                com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), vz),
-                heading: 6.3 * next() - 3.15,
-            }
-        })
-        .collect()
-}
-
 #[test]
 fn beyond_step_bound_from_the_bracket_agrees_with_the_lm() {
     // r₂₇(α_lim, 0) > 0 used to send the LM off from α_lim; now BeyondStepBound is read
@@ -244,7 +219,10 @@ fn beyond_step_bound_from_the_bracket_agrees_with_the_lm() {
     let adv = walk::advisor(70.0, 1.70);
     let mut s = adv.settings.sfpe;
     s.max_step_length = adv.settings.capture.max_step_length;
-    let inputs = random_inputs(48_118);
+    let inputs: Vec<StepInput> = walk::random_states(48_118)
+        .into_iter()
+        .map(|w| w.input)
+        .collect();
     let sip_of = |w: &StepInput| {
         sip_from_cog(
             &adv.body,
@@ -290,7 +268,7 @@ fn too_little_energy_for_any_step_is_never_one_step_or_beyond() {
     s.max_step_length = adv.settings.capture.max_step_length;
     let tol = s.lm.tolerance;
     let (mut short, mut approaching) = (0, 0);
-    for w in &random_inputs(6000) {
+    for w in walk::random_states(6000).iter().map(|r| &r.input) {
         let rel = w.com - w.pivot;
         let Ok(f) = sip_from_cog(
             &adv.body,

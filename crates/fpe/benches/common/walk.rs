@@ -104,6 +104,36 @@ pub fn synthetic_as_the_facade_asks(n: usize, dt: f64) -> Vec<WalkInput> {
         .collect()
 }
 
+/// Seeded random CoM states about a pivot at the origin (70 kg, 1.70 m): offset ≤ 0.3 m in any direction
+/// at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction, |v_z| ≤ 0.1 m/s.
+pub fn random_states(n: usize) -> Vec<WalkInput> {
+    let mut seed: u64 = 0x5eed_f00d;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
+            let z = 0.8 + 0.2 * next();
+            let vz = 0.2 * next() - 0.1;
+            WalkInput {
+                input: StepInput {
+                    pivot: nalgebra::Vector3::zeros(),
+                    com: nalgebra::Vector3::new(off * a.cos(), off * a.sin(), z),
+                    com_velocity: nalgebra::Vector3::new(v * b.cos(), v * b.sin(), vz),
+                    heading: 6.3 * next() - 3.15,
+                },
+                trial: 0,
+                mass: 70.0,
+                height: 1.70,
+            }
+        })
+        .collect()
+}
+
 /// Inputs from a CSV written by a local run of the Assessor (see the module docs).
 pub fn from_csv(text: &str) -> Vec<WalkInput> {
     text.lines()
