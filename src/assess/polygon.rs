@@ -79,7 +79,7 @@ fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) 
                     back - lateral * half_w,
                     front + lateral * half_w,
                     front - lateral * half_w,
-                    cop,
+                    Vector2::zeros(), // not a point: the count is 4
                 ],
                 4,
             )

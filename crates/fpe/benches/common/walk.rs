@@ -35,19 +35,25 @@ pub fn synthetic(n: usize, dt: f64) -> Vec<WalkInput> {
                 g.right
             };
             let v = g.com_velocity;
-            Some(WalkInput {
-                input: StepInput {
-                    pivot: Vector3::new(foot.x, foot.y, 0.0),
-                    com: g.com,
-                    com_velocity: v,
-                    heading: v.y.atan2(v.x),
-                },
-                trial: 0,
-                mass: 70.0,
-                height: 1.70,
-            })
+            Some(on_foot(&g, foot, v.y.atan2(v.x)))
         })
         .collect()
+}
+
+/// The advisor's input for gait sample `g` pivoting on `foot` with `heading` (rad), as
+/// one trial of the 70 kg, 1.70 m subject.
+fn on_foot(g: &poise_saddle::GaitSample, foot: nalgebra::Vector2<f64>, heading: f64) -> WalkInput {
+    WalkInput {
+        input: StepInput {
+            pivot: Vector3::new(foot.x, foot.y, 0.0),
+            com: g.com,
+            com_velocity: g.com_velocity,
+            heading,
+        },
+        trial: 0,
+        mass: 70.0,
+        height: 1.70,
+    }
 }
 
 /// The synthetic walk as the Assessor asks the advisor on it (the wheel's 10⁶-sample #8
@@ -89,23 +95,14 @@ pub fn synthetic_as_the_facade_asks(n: usize, dt: f64) -> Vec<WalkInput> {
             } else {
                 0.0
             };
-            Some(WalkInput {
-                input: StepInput {
-                    pivot: Vector3::new(foot.x, foot.y, 0.0),
-                    com: g.com,
-                    com_velocity: v,
-                    heading,
-                },
-                trial: 0,
-                mass: 70.0,
-                height: 1.70,
-            })
+            Some(on_foot(&g, foot, heading))
         })
         .collect()
 }
 
-/// Seeded random CoM states about a pivot at the origin (70 kg, 1.70 m): offset ≤ 0.3 m in any direction
-/// at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction, |v_z| ≤ 0.1 m/s.
+/// Seeded random CoM states about a pivot at the origin (70 kg, 1.70 m): offset ≤ 0.3 m
+/// in any direction at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction,
+/// |v_z| ≤ 0.1 m/s.
 pub fn random_states(n: usize) -> Vec<WalkInput> {
     let mut seed: u64 = 0x5eed_f00d;
     let mut next = || {
