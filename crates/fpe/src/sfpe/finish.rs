@@ -4,32 +4,70 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use super::half::{At, HalfTrig};
 use super::problem::{self, Problem};
 use super::{SfpeResult, SfpeStatus, SfpeStep};
 use crate::impact::new_pivot;
 use crate::math::{atan, sin_cos, tan};
 use crate::sip::{SipState, rot_z};
 
+/// The sines and cosines of the step at x = (α, α_z) and θ⁻ (rad): those of the root's
+/// own residual when it was found in half-angle tangents (`at`), else from the angles
+/// by the formulas of [`Problem::eval`] (the same bits).
+fn geometry(p: &Problem<'_>, x: &Vector2<f64>, at: Option<&At>) -> (HalfTrig, f64) {
+    if let Some(at) = at {
+        return (at.trig, atan(at.trig.t).max(p.theta0));
+    }
+    let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
+    let th = atan(tan(0.5 * x.x) / cz).max(p.theta0);
+    let (s, c) = sin_cos(th);
+    let t = s / c;
+    (
+        HalfTrig {
+            sa,
+            ca,
+            sz,
+            cz,
+            s,
+            c,
+            t,
+        },
+        th,
+    )
+}
+
+/// The landing point (m, world axes) of the step with sines and cosines `g`, θ⁻ = `th`
+/// (rad) and θ_z⁻ − θ_z0 = `dz` (rad): the new pivot by the code of [`crate::impact()`],
+/// turned to the heading at the impact. Shared by the full answer and the verdict.
+fn landing(p: &Problem<'_>, now: &SipState, g: &HalfTrig, dz: f64) -> Vector3<f64> {
+    let d = Vector3::new(-g.sa * g.cz, -g.sa * g.sz, g.ca);
+    rot_z(now.theta_z + dz) * new_pivot(p.sip.length, 0.0, (g.s, g.c), &d)
+}
+
 /// Fills the step at x = (α, α_z): landing point, flight time, energies, residuals. With
-/// `verdict_only` ([`super::solve_for_verdict`]) only what decides the status and the landing.
+/// `verdict_only` ([`super::solve_for_verdict`]) only what decides the status and the
+/// landing. `at`: what the root's residual had computed there, if it was found in
+/// half-angle tangents.
 pub(super) fn finish(
     p: &Problem<'_>,
     now: &SipState,
     x: Vector2<f64>,
+    at: Option<&At>,
     mut result: SfpeResult,
     verdict_only: bool,
 ) -> SfpeResult {
     if verdict_only {
-        return finish_verdict(p, now, x, result);
+        return finish_verdict(p, now, x, at, result);
     }
     let Some((pre, imp, problem::Trig { s, c, sa, ca, cz })) = p.eval(&x) else {
         result.status = SfpeStatus::NoConvergence;
         return result;
     };
-    let (dz, t) = p.flight(pre.theta);
+    let (g, th) = geometry(p, &x, at);
+    let (dz, t) = p.flight(th);
     let tz = now.theta_z + dz;
     let rot = rot_z(tz);
-    let landing = rot * imp.new_pivot;
+    let landing = landing(p, now, &g, dz);
     let sip = p.sip;
     let e = sip.upright_energy();
     // Eq. 21–23 re-evaluated at the answer from sin θ⁻, cos θ⁻ (the A1/A2 matrix once).
@@ -76,28 +114,32 @@ fn finish_verdict(
     p: &Problem<'_>,
     now: &SipState,
     x: Vector2<f64>,
+    at: Option<&At>,
     mut result: SfpeResult,
 ) -> SfpeResult {
     let one_step = result.status == SfpeStatus::OneStep;
     if !one_step && result.status != SfpeStatus::BeyondStepBound {
         return result; // a planar-FPE verdict whatever the step
     }
-    let ((sa, ca), (sz, cz)) = (sin_cos(x.x), sin_cos(x.y));
-    let th = atan(tan(0.5 * x.x) / cz).max(p.theta0);
-    let (s, c) = sin_cos(th);
+    let (g, th) = geometry(p, &x, at);
     let l = p.sip.length;
-    let heads_up = p
-        .sip
-        .rates_at_sc(s, c, p.t0, p.k0, 1.0)
-        .and_then(|(w, g)| p.post_impact(s, c, w, g, (-sa * cz * l, -sa * sz * l, ca * l)))
-        .map(|(u, _)| u.x < 0.0);
+    let heads_up = match at {
+        Some(at) => Some(at.heads_up),
+        None => {
+            let (s, c) = (g.s, g.c);
+            let b = (-g.sa * g.cz * l, -g.sa * g.sz * l, g.ca * l);
+            p.sip
+                .rates_at_sc(s, c, p.t0, p.k0, 1.0)
+                .and_then(|(w, gm)| p.post_impact(s, c, w, gm, b))
+                .map(|(u, _)| u.x < 0.0)
+        }
+    };
     match heads_up {
         None => result.status = SfpeStatus::NoConvergence,
         Some(false) if one_step => result.status = SfpeStatus::NoConvergence,
         Some(_) if one_step => {
-            let d = Vector3::new(-sa * cz, -sa * sz, ca);
             let (dz, _) = p.flight(th);
-            let landing = rot_z(now.theta_z + dz) * new_pivot(l, 0.0, (s, c), &d);
+            let landing = landing(p, now, &g, dz);
             result.step.landing = landing;
             result.step.step_length = crate::math::hypot(landing.x, landing.y);
         }

@@ -17,6 +17,7 @@
 mod approach;
 mod bracket;
 mod finish;
+mod half;
 mod newton;
 mod planar;
 mod problem;
@@ -245,13 +246,13 @@ fn solve_falling(
         tan0: tan(now.theta),
         kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
     };
-    let finish = |x, result| finish(&p, now, x, result, m.verdict_only);
+    let finish = |x, at, result| finish(&p, now, x, at, result, m.verdict_only);
     let a_lo = 2.0 * now.theta;
     let a_hi = settings.alpha_limit(sip.length);
     let az = settings.max_alpha_z;
     if a_lo >= a_hi {
         result.status = SfpeStatus::BeyondStepBound;
-        return Ok(finish(Vector2::new(a_hi, 0.0), result));
+        return Ok(finish(Vector2::new(a_hi, 0.0), None, result));
     }
     // TE⁺ = KE⁺ + m g L cos θ⁻ ≤ KE⁻ + m g L cos θ⁻ = T₀ for every step (the impact only
     // loses energy, §3; the flight conserves it), so r₂₇ ≤ (T₀ − m g L)/(m g L): below
@@ -284,7 +285,7 @@ fn solve_falling(
                 if let Some(h) = hint {
                     h.clear(); // as after the LM's BeyondStepBound
                 }
-                return Ok(finish(Vector2::new(a_hi, 0.0), result));
+                return Ok(finish(Vector2::new(a_hi, 0.0), None, result));
             }
             start::Cold::Lm(a, r) => (a0, r_a0) = (a, r),
         }
@@ -292,7 +293,7 @@ fn solve_falling(
     if let Some(root) = root {
         result.iterations = root.iterations;
         result.status = SfpeStatus::OneStep;
-        let mut r = finish(root.x, result);
+        let mut r = finish(root.x, root.at.as_ref(), result);
         if !m.verdict_only && r.step.post.omega * r.step.post.theta >= 0.0 {
             r.status = SfpeStatus::NoConvergence; // a root that moves away from upright
         }
@@ -314,7 +315,7 @@ fn solve_falling(
         _ if out.x.y.abs() >= az - 1e-9 => SfpeStatus::MomentumUnbalanced,
         _ => SfpeStatus::NoConvergence,
     };
-    let mut r = finish(out.x, result);
+    let mut r = finish(out.x, None, result);
     if !m.verdict_only
         && r.status == SfpeStatus::OneStep
         && r.step.post.omega * r.step.post.theta >= 0.0

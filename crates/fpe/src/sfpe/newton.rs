@@ -18,6 +18,9 @@ pub(super) struct Root {
     pub(super) jacobian: Matrix2<f64>,
     /// Newton iterations (residuals after the start).
     pub(super) iterations: u32,
+    /// The sines and cosines and the sign of ω⁺ at the root, when it was found in the
+    /// half-angle tangents ([`super::half`]).
+    pub(super) at: Option<super::half::At>,
 }
 
 /// The box [lo, hi] and the stopping rule of the search.
@@ -76,6 +79,7 @@ pub(super) fn newton(
         x,
         jacobian: j,
         iterations,
+        at: None,
     })
 }
 

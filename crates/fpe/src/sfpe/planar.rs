@@ -11,10 +11,23 @@ impl Problem<'_> {
     /// terms that α_z = 0 makes exactly zero left out (sin α_z = 0, cos α_z = 1, so
     /// r_BG and ŷ″ have no y and no x component: x·1 = x, x·0 = ±0 and x ± 0 = x).
     pub(super) fn residual_planar(&self, alpha: f64) -> Vector2<f64> {
+        let (sa, ca) = sin_cos(alpha);
+        self.planar_at(sa, ca, (sa / (1.0 + ca)).max(self.tan0))
+    }
+
+    /// [`Problem::residual_planar`] at τ = tan(α/2) (the line σ = 0 of
+    /// [`Problem::residual_half`]): sin α = 2τ/(1+τ²), cos α = (1−τ²)/(1+τ²) and
+    /// tan θ⁻ = τ (floored at tan θ₀), no transcendental but square roots.
+    pub(super) fn residual_planar_half(&self, tau: f64) -> Vector2<f64> {
+        let q = 1.0 + tau * tau;
+        self.planar_at(2.0 * tau / q, (1.0 - tau * tau) / q, tau.max(self.tan0))
+    }
+
+    /// The planar residual from sin α, cos α and t = tan θ⁻.
+    #[inline(always)]
+    fn planar_at(&self, sa: f64, ca: f64, t: f64) -> Vector2<f64> {
         let nan = Vector2::repeat(f64::NAN);
         let sip = self.sip;
-        let (sa, ca) = sin_cos(alpha);
-        let t = (sa / (1.0 + ca)).max(self.tan0);
         let c = 1.0 / sqrt(1.0 + t * t);
         let s = t * c;
         let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {

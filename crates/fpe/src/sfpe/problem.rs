@@ -173,20 +173,25 @@ impl Problem<'_> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::error::{FpeError, Quantity};
     use crate::sfpe::SfpeSettings;
     use crate::sip::STANDARD_GRAVITY;
 
     /// The test SIP: 75 kg, 0.98 m, a full inertia tensor (kg m²).
-    fn test_sip() -> Sip {
+    pub(in crate::sfpe) fn test_sip() -> Sip {
         let i = nalgebra::Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
         Sip::new(75.0, 0.98, i, STANDARD_GRAVITY).unwrap()
     }
 
     /// The residual's problem for a fall from (θ, γ, ω) with θ_z = 0 (rad, rad/s).
-    fn problem_at(sip: &Sip, theta: f64, gamma: f64, omega: f64) -> Problem<'_> {
+    pub(in crate::sfpe) fn problem_at(
+        sip: &Sip,
+        theta: f64,
+        gamma: f64,
+        omega: f64,
+    ) -> Problem<'_> {
         let now = SipState {
             theta_z: 0.0,
             theta,

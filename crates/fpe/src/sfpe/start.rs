@@ -6,8 +6,9 @@
 use nalgebra::{Matrix2, Vector2};
 
 use super::problem::Problem;
-use super::{SfpeHint, bracket, newton};
+use super::{SfpeHint, bracket, half, newton};
 use crate::lm::LmSettings;
+use crate::math::{atan, tan};
 
 /// A warm start is tried when the previous root's residual is at most this (‖r‖∞,
 /// dimensionless): the new problem is close to the previous one.
@@ -105,6 +106,9 @@ pub(super) fn cold(
         }
         return Cold::Lm(a_hi, Some(r_hi));
     }
+    if fast && let Some(root) = half_angle(p, (r_lo, r_hi), lo, hi, s) {
+        return Cold::Root(root);
+    }
     let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
     b.run(r1, ILLINOIS);
     if fast {
@@ -118,4 +122,104 @@ pub(super) fn cold(
         }
     }
     Cold::Lm(b.estimate(), None)
+}
+
+/// The cold start's interior search in the half-angle tangents (τ, σ) of `half`: the
+/// same steps as the search in (α, α_z) — Illinois along the line σ = 0 (α_z = 0) from
+/// the bracket's ends (their residuals `r_ends`, r₂₇ > 0 at 2θ₀ and < 0 at α_lim), then
+/// Newton–Broyden from the last Illinois point — on the transcendental-free residual.
+/// `None` when Newton gives up; the caller then runs the search in (α, α_z).
+fn half_angle(
+    p: &Problem<'_>,
+    (r_lo, r_hi): (Vector2<f64>, Vector2<f64>),
+    lo: Vector2<f64>,
+    hi: Vector2<f64>,
+    s: &LmSettings,
+) -> Option<newton::Root> {
+    let (t_lo, t_hi) = (p.tan0, tan(0.5 * hi.x));
+    let sig = tan(0.5 * hi.y);
+    // The last point evaluated and its ω⁺ sign: at the root when Newton stops there.
+    let last = core::cell::Cell::new((Vector2::repeat(f64::NAN), false));
+    let res = |y: &Vector2<f64>| {
+        let (r, up) = p.residual_half(y);
+        last.set((*y, up));
+        r
+    };
+    let r1 = |t: f64| p.residual_planar_half(t);
+    let mut b = bracket::Illinois::new((t_lo, r_lo), (t_hi, r_hi));
+    b.run(r1, ILLINOIS);
+    let ((t1, r1v), (t2, r2v)) = (b.last, b.previous);
+    let y = Vector2::new(t1, 0.0);
+    let col0 = (r1v - r2v) / (t1 - t2);
+    let col1 = newton::fd_column(res, &y, &r1v, 1, s.fd_step, sig);
+    let j = Matrix2::from_columns(&[col0, col1]);
+    let (ylo, yhi) = (Vector2::new(t_lo, -sig), Vector2::new(t_hi, sig));
+    let root = newton::newton(res, y, r1v, j, &search(ylo, yhi, s, COLD_BUDGET))?;
+    let x = Vector2::new(2.0 * atan(root.x.x), 2.0 * atan(root.x.y));
+    // The box in angles, as the search in (α, α_z) keeps it (atan may round past it).
+    if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y) {
+        return None;
+    }
+    let (y_last, up) = last.get();
+    let heads_up = if y_last == root.x {
+        up
+    } else {
+        p.residual_half(&root.x).1 // a start that was already a root
+    };
+    Some(newton::Root {
+        x,
+        jacobian: half::jacobian_in_angles(&root.jacobian, &root.x),
+        iterations: root.iterations,
+        at: Some(half::At {
+            trig: half::HalfTrig::at(&root.x, p.tan0),
+            heads_up,
+        }),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sfpe::problem::tests::{problem_at, test_sip};
+
+    #[test]
+    fn the_half_angle_search_finds_a_root_in_angles() {
+        // The root found in (τ, σ) and mapped back to (α, α_z) satisfies eq. 27–28 in
+        // the angle form (libm's sines) to the solver's tolerance, inside the box, and
+        // agrees with the search in (α, α_z) where both find one (single-root falls).
+        let sip = test_sip();
+        let s = LmSettings::default();
+        let (lo, hi) = (Vector2::new(0.0, -1.0), Vector2::new(1.05, 1.0));
+        let mut found = 0;
+        for (theta, gamma, omega) in [(0.1, 0.05, 0.7), (0.05, -0.1, 0.9), (0.15, 0.2, 0.5)] {
+            let p = problem_at(&sip, theta, gamma, omega);
+            let lo = Vector2::new(2.0 * theta, lo.y);
+            let ends = (p.residual_planar(lo.x), p.residual_planar(hi.x));
+            assert!(
+                ends.0.x > 0.0 && ends.1.x < 0.0,
+                "({theta}, {gamma}, {omega})"
+            );
+            let Some(root) = half_angle(&p, ends, lo, hi, &s) else {
+                panic!("({theta}, {gamma}, {omega}): no root");
+            };
+            assert!(p.residual(&root.x).amax() < 1e-10, "{:?}", root.x);
+            let mut b = bracket::Illinois::new((lo.x, ends.0), (hi.x, ends.1));
+            b.run(|a| p.residual_planar(a), ILLINOIS);
+            let x = Vector2::new(b.last.0, 0.0);
+            let res = |x: &Vector2<f64>| p.residual(x);
+            let j = Matrix2::from_columns(&[
+                (b.last.1 - b.previous.1) / (b.last.0 - b.previous.0),
+                newton::fd_column(res, &x, &b.last.1, 1, s.fd_step, hi.y),
+            ]);
+            let old = newton::newton(res, x, b.last.1, j, &search(lo, hi, &s, 20)).unwrap();
+            assert!(
+                (old.x - root.x).amax() < 1e-9,
+                "{:?} vs {:?}",
+                old.x,
+                root.x
+            );
+            found += 1;
+        }
+        assert_eq!(found, 3);
+    }
 }
