@@ -85,21 +85,29 @@ pub fn solve<const N: usize, F>(
 where
     F: FnMut(&SVector<f64, N>) -> SVector<f64, N>,
 {
-    solve_from(residual, x0, None, lo, hi, s)
+    solve_from(residual, x0, None, lo, hi, s, |_, _, _| None)
 }
 
 /// [`solve`] where the caller may already know r(x0) (`r0`, valid only when `x0` is
-/// inside the box): the same iterates, one residual fewer.
-pub(crate) fn solve_from<const N: usize, F>(
+/// inside the box): the same iterates, one residual fewer. `handover(x, r, J)` is asked
+/// at each iterate (after its Jacobian): a root (x, r) it returns ends the solve as
+/// converged; `None` lets the LM go on exactly as without it.
+pub(crate) fn solve_from<const N: usize, F, H>(
     mut residual: F,
     x0: SVector<f64, N>,
     r0: Option<SVector<f64, N>>,
     lo: SVector<f64, N>,
     hi: SVector<f64, N>,
     s: &LmSettings,
+    mut handover: H,
 ) -> LmOutcome<N>
 where
     F: FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+    H: FnMut(
+        &SVector<f64, N>,
+        &SVector<f64, N>,
+        &SMatrix<f64, N, N>,
+    ) -> Option<(SVector<f64, N>, SVector<f64, N>)>,
 {
     let clamp = |x: SVector<f64, N>| x.zip_zip_map(&lo, &hi, |v, l, h| v.max(l).min(h));
     let finite = |r: &SVector<f64, N>| r.iter().all(|v| v.is_finite());
@@ -150,6 +158,14 @@ where
                 return LmOutcome { x, r, ..out };
             }
             j.set_column(k, &((rp - r) / h));
+        }
+        if let Some((xr, rr)) = handover(&x, &r, &j) {
+            return LmOutcome {
+                x: xr,
+                r: rr,
+                iterations: it + 1,
+                status: LmStatus::Converged,
+            };
         }
         let mut jtj = j.transpose() * j;
         let mut g = j.transpose() * r;

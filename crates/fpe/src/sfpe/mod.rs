@@ -306,7 +306,16 @@ fn solve_falling(
         }
         return Ok(r);
     }
-    let out = lm::solve_from(res, Vector2::new(a0, 0.0), r_a0, lo, hi, &settings.lm);
+    // Near its root the LM hands over to Newton–Broyden (the same root, fewer
+    // residuals); the reference keeps the LM alone.
+    let mut handed: Option<newton::Root> = None;
+    let handover = |x: &Vector2<f64>, r: &Vector2<f64>, j: &nalgebra::Matrix2<f64>| {
+        let root = start::handover(&p, (x, r, j), (lo, hi), &settings.lm).filter(|_| fast)?;
+        handed = Some(root);
+        Some((root.x, root.residual))
+    };
+    let a0 = Vector2::new(a0, 0.0);
+    let out = lm::solve_from(res, a0, r_a0, lo, hi, &settings.lm, handover);
     result.iterations = out.iterations;
     result.status = match out.status {
         LmStatus::Converged => SfpeStatus::OneStep,
@@ -315,7 +324,7 @@ fn solve_falling(
         _ if out.x.y.abs() >= az - 1e-9 => SfpeStatus::MomentumUnbalanced,
         _ => SfpeStatus::NoConvergence,
     };
-    let mut r = finish(out.x, None, result);
+    let mut r = finish(out.x, handed.as_ref().and_then(|h| h.at.as_ref()), result);
     if !m.verdict_only
         && r.status == SfpeStatus::OneStep
         && r.step.post.omega * r.step.post.theta >= 0.0

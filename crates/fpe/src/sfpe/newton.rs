@@ -18,6 +18,8 @@ pub(super) struct Root {
     pub(super) jacobian: Matrix2<f64>,
     /// Newton iterations (residuals after the start).
     pub(super) iterations: u32,
+    /// The residual there (‖·‖∞ ≤ the tolerance).
+    pub(super) residual: Vector2<f64>,
     /// The sines and cosines and the sign of ω⁺ at the root, when it was found in the
     /// half-angle tangents ([`super::half`]).
     pub(super) at: Option<super::half::At>,
@@ -79,6 +81,7 @@ pub(super) fn newton(
         x,
         jacobian: j,
         iterations,
+        residual: r,
         at: None,
     })
 }

@@ -136,8 +136,38 @@ fn half_angle(
     hi: Vector2<f64>,
     s: &LmSettings,
 ) -> Option<newton::Root> {
-    let (t_lo, t_hi) = (p.tan0, tan(0.5 * hi.x));
+    let ybox = half_box(p, &hi);
+    let res = |y: &Vector2<f64>| p.residual_half(y).0;
+    let mut b = bracket::Illinois::new((ybox.0.x, r_lo), (ybox.1.x, r_hi));
+    b.run(|t| p.residual_planar_half(t), ILLINOIS);
+    let ((t1, r1v), (t2, r2v)) = (b.last, b.previous);
+    let y = Vector2::new(t1, 0.0);
+    let col0 = (r1v - r2v) / (t1 - t2);
+    let col1 = newton::fd_column(res, &y, &r1v, 1, s.fd_step, ybox.1.y);
+    let j = Matrix2::from_columns(&[col0, col1]);
+    newton_half(p, (y, r1v, j), (lo, hi), ybox, s, COLD_BUDGET)
+}
+
+/// The box in (τ, σ): [tan θ₀, tan(α_lim/2)] × [−tan(α_z,max/2), tan(α_z,max/2)].
+fn half_box(p: &Problem<'_>, hi: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
     let sig = tan(0.5 * hi.y);
+    (
+        Vector2::new(p.tan0, -sig),
+        Vector2::new(tan(0.5 * hi.x), sig),
+    )
+}
+
+/// Newton–Broyden in (τ, σ) from `(y, r, j)` (point, residual, Jacobian there) inside
+/// `ybox`; the root mapped back to (α, α_z), which must lie in [lo, hi], with its
+/// Jacobian in angles and what the finish reads there.
+fn newton_half(
+    p: &Problem<'_>,
+    (y, r, j): (Vector2<f64>, Vector2<f64>, Matrix2<f64>),
+    (lo, hi): (Vector2<f64>, Vector2<f64>),
+    (ylo, yhi): (Vector2<f64>, Vector2<f64>),
+    s: &LmSettings,
+    budget: u32,
+) -> Option<newton::Root> {
     // The last point evaluated and its ω⁺ sign: at the root when Newton stops there.
     let last = core::cell::Cell::new((Vector2::repeat(f64::NAN), false));
     let res = |y: &Vector2<f64>| {
@@ -145,16 +175,7 @@ fn half_angle(
         last.set((*y, up));
         r
     };
-    let r1 = |t: f64| p.residual_planar_half(t);
-    let mut b = bracket::Illinois::new((t_lo, r_lo), (t_hi, r_hi));
-    b.run(r1, ILLINOIS);
-    let ((t1, r1v), (t2, r2v)) = (b.last, b.previous);
-    let y = Vector2::new(t1, 0.0);
-    let col0 = (r1v - r2v) / (t1 - t2);
-    let col1 = newton::fd_column(res, &y, &r1v, 1, s.fd_step, sig);
-    let j = Matrix2::from_columns(&[col0, col1]);
-    let (ylo, yhi) = (Vector2::new(t_lo, -sig), Vector2::new(t_hi, sig));
-    let root = newton::newton(res, y, r1v, j, &search(ylo, yhi, s, COLD_BUDGET))?;
+    let root = newton::newton(res, y, r, j, &search(ylo, yhi, s, budget))?;
     let x = Vector2::new(2.0 * atan(root.x.x), 2.0 * atan(root.x.y));
     // The box in angles, as the search in (α, α_z) keeps it (atan may round past it).
     if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y) {
@@ -170,11 +191,45 @@ fn half_angle(
         x,
         jacobian: half::jacobian_in_angles(&root.jacobian, &root.x),
         iterations: root.iterations,
+        residual: root.residual,
         at: Some(half::At {
             trig: half::HalfTrig::at(&root.x, p.tan0),
             heads_up,
         }),
     })
+}
+
+/// Residual below which (‖r‖∞) the LM's iterate is handed to Newton–Broyden.
+const HANDOVER: f64 = 1e-3;
+/// Newton–Broyden iterations allowed from the LM's iterate before the LM goes on.
+const HANDOVER_BUDGET: u32 = 6;
+
+/// The LM's hand-over ([`crate::lm`]'s `handover`): from its iterate x strictly inside
+/// the box [lo, hi] with ‖r‖∞ ≤ [`HANDOVER`] and its forward-difference Jacobian `j`
+/// (in angles), Newton–Broyden in (τ, σ) to the root the LM is converging to; `None`
+/// (the LM goes on as before) when it gives up.
+pub(super) fn handover(
+    p: &Problem<'_>,
+    (x, r, j): (&Vector2<f64>, &Vector2<f64>, &Matrix2<f64>),
+    (lo, hi): (Vector2<f64>, Vector2<f64>),
+    s: &LmSettings,
+) -> Option<newton::Root> {
+    let inside = x.x > lo.x && x.x < hi.x && x.y > lo.y && x.y < hi.y;
+    if !inside || r.amax() > HANDOVER {
+        return None;
+    }
+    let y = Vector2::new(tan(0.5 * x.x), tan(0.5 * x.y));
+    // ∂/∂τ = ∂/∂α · 2/(1+τ²), ∂/∂σ = ∂/∂α_z · 2/(1+σ²) (the chain rule of `half`).
+    let (da, dz) = (2.0 / (1.0 + y.x * y.x), 2.0 / (1.0 + y.y * y.y));
+    let jy = Matrix2::from_columns(&[j.column(0) * da, j.column(1) * dz]);
+    newton_half(
+        p,
+        (y, *r, jy),
+        (lo, hi),
+        half_box(p, &hi),
+        s,
+        HANDOVER_BUDGET,
+    )
 }
 
 #[cfg(test)]
