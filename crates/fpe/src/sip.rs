@@ -85,8 +85,29 @@ pub fn leg_frame(theta_z: f64, theta: f64) -> Matrix3<f64> {
 /// backward.
 #[must_use]
 pub fn inertia_in_leg_frame(body_inertia: &Matrix3<f64>, psi: f64) -> Matrix3<f64> {
-    let r = rot_z(psi);
-    r * body_inertia * r.transpose()
+    let (s, c) = sin_cos(psi);
+    yaw_inertia(body_inertia, s, c)
+}
+
+/// R I Rᵀ for R = R_z with sine `s` and cosine `c`, the products of the matrix product
+/// `rot_z(ψ) * I * rot_z(ψ)ᵀ` in its order of summation with those by R's structural
+/// zeros and ones left out (x·1 = x, x + 0·y = x: the same values; session 5).
+fn yaw_inertia(i: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    // A = R I: rows 0 and 1 mix, row 2 is I's.
+    let a = |j: usize| {
+        (
+            c * i[(0, j)] + -s * i[(1, j)],
+            s * i[(0, j)] + c * i[(1, j)],
+            i[(2, j)],
+        )
+    };
+    let (a0, a1, a2) = (a(0), a(1), a(2));
+    // B = A Rᵀ: column 0 = c A₀ − s A₁, column 1 = s A₀ + c A₁, column 2 = A₂.
+    let col = |x: (f64, f64, f64), y: (f64, f64, f64), p: f64, q: f64| {
+        (x.0 * p + y.0 * q, x.1 * p + y.1 * q, x.2 * p + y.2 * q)
+    };
+    let (b0, b1) = (col(a0, a1, c, -s), col(a0, a1, s, c));
+    Matrix3::new(b0.0, b1.0, a2.0, b0.1, b1.1, a2.1, b0.2, b1.2, a2.2)
 }
 
 impl Sip {
@@ -328,6 +349,33 @@ pub fn landing_alpha(theta: f64, alpha_z: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn yawed_inertia_is_the_matrix_product_to_the_bit() {
+        // The hand-expanded R I Rᵀ against nalgebra's product rot_z(ψ) I rot_z(ψ)ᵀ
+        // (a second formulation): equal values over ψ in (−2π, 2π) and full tensors.
+        for k in 0..=4000 {
+            let x = f64::from(k);
+            let i = Matrix3::new(
+                11.0 + libm::sin(x),
+                0.5 * libm::cos(0.3 * x),
+                0.8 * libm::sin(0.7 * x),
+                0.5 * libm::cos(0.3 * x),
+                12.0 + libm::cos(x),
+                -0.6 * libm::sin(1.3 * x),
+                0.8 * libm::sin(0.7 * x),
+                -0.6 * libm::sin(1.3 * x),
+                1.4,
+            );
+            let psi = -6.28 + 12.56 * x / 4000.0;
+            let r = rot_z(psi);
+            let want = r * i * r.transpose();
+            let got = inertia_in_leg_frame(&i, psi);
+            for (a, b) in got.iter().zip(want.iter()) {
+                assert!(a == b, "ψ = {psi}: {got} vs {want}");
+            }
+        }
+    }
 
     #[test]
     fn energy_and_momentum_are_the_two_apart_to_the_bit() {
