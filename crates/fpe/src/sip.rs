@@ -367,7 +367,7 @@ mod tests {
                 -0.6 * libm::sin(1.3 * x),
                 1.4,
             );
-            let psi = -6.28 + 12.56 * x / 4000.0;
+            let psi = core::f64::consts::TAU * (x / 2000.0 - 1.0);
             let r = rot_z(psi);
             let want = r * i * r.transpose();
             let got = inertia_in_leg_frame(&i, psi);
