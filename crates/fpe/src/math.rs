@@ -13,6 +13,20 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
+/// Tangent of a small angle `x` (rad): the Taylor series through x⁹ for |x| ≤ 0.03
+/// (the next term, 1382 x¹¹/155925, is below 10⁻¹⁷ of the sum there, so the result is
+/// within round-off of `libm::tan`), `libm::tan` beyond. Pure arithmetic: the same
+/// bits on the host and the MCU.
+#[inline]
+pub(crate) fn tan_small(x: f64) -> f64 {
+    if x.abs() > 0.03 {
+        return libm::tan(x);
+    }
+    let x2 = x * x;
+    // x + x³/3 + 2x⁵/15 + 17x⁷/315 + 62x⁹/2835, Horner in x².
+    x + x * x2 * (1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (17.0 / 315.0 + x2 * (62.0 / 2835.0))))
+}
+
 /// Arctangent, in radians (`libm::atan`).
 #[inline]
 pub(crate) fn atan(x: f64) -> f64 {

@@ -11,7 +11,7 @@
 //! (2 atan τ, 2 atan σ) in (α, α_z). Chain rule for a Jacobian:
 //! ∂/∂α = ∂/∂τ · (1+τ²)/2, ∂/∂α_z = ∂/∂σ · (1+σ²)/2.
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 
 use super::problem::Problem;
 use crate::math::sqrt;
@@ -82,13 +82,6 @@ impl Problem<'_> {
     }
 }
 
-/// The Jacobian in (α, α_z) (per rad) from the one in (τ, σ) at y: the chain rule
-/// ∂τ/∂α = (1+τ²)/2, ∂σ/∂α_z = (1+σ²)/2.
-pub(super) fn jacobian_in_angles(j: &Matrix2<f64>, y: &Vector2<f64>) -> Matrix2<f64> {
-    let (da, dz) = (0.5 * (1.0 + y.x * y.x), 0.5 * (1.0 + y.y * y.y));
-    Matrix2::from_columns(&[j.column(0) * da, j.column(1) * dz])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -138,49 +131,5 @@ mod tests {
             }
         }
         assert!(finite > 3000 && both == [true, true], "{finite} {both:?}");
-    }
-
-    #[test]
-    fn planar_half_residual_is_the_planar_residual() {
-        // σ = 0 is α_z = 0: against `residual_planar` at α = 2 atan τ (libm's sines).
-        let sip = test_sip();
-        let mut finite = 0;
-        for (theta, gamma, omega) in STATES {
-            let p = problem_at(&sip, theta, gamma, omega);
-            for k in 0..=500 {
-                let alpha = 2.0 * theta + (1.05 - 2.0 * theta) * f64::from(k) / 500.0;
-                let a = p.residual_planar(alpha);
-                let h = p.residual_planar_half(libm::tan(0.5 * alpha));
-                if a.x.is_finite() {
-                    finite += 1;
-                    assert!((a - h).amax() < 1e-12, "α = {alpha}: {a:?} vs {h:?}");
-                }
-            }
-        }
-        assert!(finite > 1500, "{finite}");
-    }
-
-    #[test]
-    fn chain_rule_gives_the_jacobian_in_angles() {
-        // Central differences in (τ, σ), mapped by the chain rule, against central
-        // differences in (α, α_z) at the same point (both to ~1e-7 per rad).
-        let sip = test_sip();
-        let p = problem_at(&sip, 0.1, 0.2, 0.7);
-        let x = Vector2::new(0.55, 0.3);
-        let y = Vector2::new(libm::tan(0.5 * x.x), libm::tan(0.5 * x.y));
-        let h = 1e-6;
-        let fd = |f: &dyn Fn(&Vector2<f64>) -> Vector2<f64>, at: &Vector2<f64>| {
-            let col = |k: usize| {
-                let (mut a, mut b) = (*at, *at);
-                a[k] += h;
-                b[k] -= h;
-                (f(&a) - f(&b)) / (2.0 * h)
-            };
-            Matrix2::from_columns(&[col(0), col(1)])
-        };
-        let jy = fd(&|v| p.residual_half(v).0, &y);
-        let jx = fd(&|v| p.residual(v), &x);
-        let mapped = jacobian_in_angles(&jy, &y);
-        assert!((mapped - jx).amax() < 1e-6, "{mapped} vs {jx}");
     }
 }

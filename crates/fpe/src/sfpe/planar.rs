@@ -15,14 +15,6 @@ impl Problem<'_> {
         self.planar_at(sa, ca, (sa / (1.0 + ca)).max(self.tan0))
     }
 
-    /// [`Problem::residual_planar`] at τ = tan(α/2) (the line σ = 0 of
-    /// [`Problem::residual_half`]): sin α = 2τ/(1+τ²), cos α = (1−τ²)/(1+τ²) and
-    /// tan θ⁻ = τ (floored at tan θ₀), no transcendental but square roots.
-    pub(super) fn residual_planar_half(&self, tau: f64) -> Vector2<f64> {
-        let q = 1.0 + tau * tau;
-        self.planar_at(2.0 * tau / q, (1.0 - tau * tau) / q, tau.max(self.tan0))
-    }
-
     /// The planar residual from sin α, cos α and t = tan θ⁻.
     #[inline(always)]
     fn planar_at(&self, sa: f64, ca: f64, t: f64) -> Vector2<f64> {

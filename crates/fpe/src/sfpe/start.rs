@@ -8,7 +8,7 @@ use nalgebra::{Matrix2, Vector2};
 use super::problem::Problem;
 use super::{SfpeHint, bracket, half, newton};
 use crate::lm::LmSettings;
-use crate::math::{atan, tan};
+use crate::math::{tan, tan_small};
 
 /// A warm start is tried when the previous root's residual is at most this (‖r‖∞,
 /// dimensionless): the new problem is close to the previous one.
@@ -106,11 +106,11 @@ pub(super) fn cold(
         }
         return Cold::Lm(a_hi, Some(r_hi));
     }
-    if fast && let Some(root) = half_angle(p, (r_lo, r_hi), lo, hi, s) {
-        return Cold::Root(root);
-    }
     let mut b = bracket::Illinois::new((a_lo, r_lo), (a_hi, r_hi));
     b.run(r1, ILLINOIS);
+    if fast && let Some(root) = newton_tracked(p, &b, lo, hi, s) {
+        return Cold::Root(root);
+    }
     if fast {
         let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
         let x = Vector2::new(a1, 0.0);
@@ -124,79 +124,80 @@ pub(super) fn cold(
     Cold::Lm(b.estimate(), None)
 }
 
-/// The cold start's interior search in the half-angle tangents (τ, σ) of `half`: the
-/// same steps as the search in (α, α_z) — Illinois along the line σ = 0 (α_z = 0) from
-/// the bracket's ends (their residuals `r_ends`, r₂₇ > 0 at 2θ₀ and < 0 at α_lim), then
-/// Newton–Broyden from the last Illinois point — on the transcendental-free residual.
-/// `None` when Newton gives up; the caller then runs the search in (α, α_z).
-fn half_angle(
+/// The residual of eq. 27–28 at a point x = (α, α_z), evaluated in the half-angle
+/// tangents y = (tan(α/2), tan(α_z/2)) that are carried along from the point evaluated
+/// before (tan((a + δ)/2) = (tan(a/2) + u)/(1 − tan(a/2) u), u = tan(δ/2), a short
+/// series for the small steps of Newton and of a forward difference): the search keeps
+/// the iterates of the search in angles, each residual without a sine or cosine.
+struct Tracked<'p, 'a> {
+    p: &'p Problem<'a>,
+    /// The last point x, its y and whether the pendulum heads for upright there.
+    last: core::cell::Cell<(Vector2<f64>, Vector2<f64>, bool)>,
+}
+
+impl<'p, 'a> Tracked<'p, 'a> {
+    /// Starts at x with y = (tan(α/2), tan(α_z/2)) known.
+    fn new(p: &'p Problem<'a>, x: Vector2<f64>, y: Vector2<f64>) -> Self {
+        Self {
+            p,
+            last: core::cell::Cell::new((x, y, false)),
+        }
+    }
+
+    /// r(x), dimensionless.
+    fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
+        let (x0, y0, _) = self.last.get();
+        let y = Vector2::new(
+            tan_half_sum(y0.x, x.x - x0.x),
+            tan_half_sum(y0.y, x.y - x0.y),
+        );
+        let (r, up) = self.p.residual_half(&y);
+        self.last.set((*x, y, up));
+        r
+    }
+
+    /// The root `root` with what the finish reads there (the trig and ω⁺'s sign).
+    fn at_root(&self, mut root: newton::Root) -> newton::Root {
+        if self.last.get().0 != root.x {
+            let _ = self.residual(&root.x); // a start that was already a root
+        }
+        let (_, y, heads_up) = self.last.get();
+        root.at = Some(half::At {
+            trig: half::HalfTrig::at(&y, self.p.tan0),
+            heads_up,
+        });
+        root
+    }
+}
+
+/// tan((a + δ)/2) from t = tan(a/2) and δ (rad), by the tangent addition formula.
+fn tan_half_sum(t: f64, delta: f64) -> f64 {
+    if delta == 0.0 {
+        return t;
+    }
+    let u = tan_small(0.5 * delta);
+    (t + u) / (1.0 - t * u)
+}
+
+/// The search in angles of the cold start (Newton–Broyden from the last Illinois point,
+/// its Jacobian from the Illinois secant and a forward difference in α_z), its
+/// residuals [`Tracked`]: the same iterates as in angles, to round-off.
+fn newton_tracked(
     p: &Problem<'_>,
-    (r_lo, r_hi): (Vector2<f64>, Vector2<f64>),
+    b: &bracket::Illinois,
     lo: Vector2<f64>,
     hi: Vector2<f64>,
     s: &LmSettings,
 ) -> Option<newton::Root> {
-    let ybox = half_box(p, &hi);
-    let res = |y: &Vector2<f64>| p.residual_half(y).0;
-    let mut b = bracket::Illinois::new((ybox.0.x, r_lo), (ybox.1.x, r_hi));
-    b.run(|t| p.residual_planar_half(t), ILLINOIS);
-    let ((t1, r1v), (t2, r2v)) = (b.last, b.previous);
-    let y = Vector2::new(t1, 0.0);
-    let col0 = (r1v - r2v) / (t1 - t2);
-    let col1 = newton::fd_column(res, &y, &r1v, 1, s.fd_step, ybox.1.y);
+    let ((a1, r1v), (a2, r2v)) = (b.last, b.previous);
+    let x = Vector2::new(a1, 0.0);
+    let tr = Tracked::new(p, x, Vector2::new(tan(0.5 * a1), 0.0));
+    let res = |x: &Vector2<f64>| tr.residual(x);
+    let col0 = (r1v - r2v) / (a1 - a2);
+    let col1 = newton::fd_column(res, &x, &r1v, 1, s.fd_step, hi.y);
     let j = Matrix2::from_columns(&[col0, col1]);
-    newton_half(p, (y, r1v, j), (lo, hi), ybox, s, COLD_BUDGET)
-}
-
-/// The box in (τ, σ): [tan θ₀, tan(α_lim/2)] × [−tan(α_z,max/2), tan(α_z,max/2)].
-fn half_box(p: &Problem<'_>, hi: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
-    let sig = tan(0.5 * hi.y);
-    (
-        Vector2::new(p.tan0, -sig),
-        Vector2::new(tan(0.5 * hi.x), sig),
-    )
-}
-
-/// Newton–Broyden in (τ, σ) from `(y, r, j)` (point, residual, Jacobian there) inside
-/// `ybox`; the root mapped back to (α, α_z), which must lie in [lo, hi], with its
-/// Jacobian in angles and what the finish reads there.
-fn newton_half(
-    p: &Problem<'_>,
-    (y, r, j): (Vector2<f64>, Vector2<f64>, Matrix2<f64>),
-    (lo, hi): (Vector2<f64>, Vector2<f64>),
-    (ylo, yhi): (Vector2<f64>, Vector2<f64>),
-    s: &LmSettings,
-    budget: u32,
-) -> Option<newton::Root> {
-    // The last point evaluated and its ω⁺ sign: at the root when Newton stops there.
-    let last = core::cell::Cell::new((Vector2::repeat(f64::NAN), false));
-    let res = |y: &Vector2<f64>| {
-        let (r, up) = p.residual_half(y);
-        last.set((*y, up));
-        r
-    };
-    let root = newton::newton(res, y, r, j, &search(ylo, yhi, s, budget))?;
-    let x = Vector2::new(2.0 * atan(root.x.x), 2.0 * atan(root.x.y));
-    // The box in angles, as the search in (α, α_z) keeps it (atan may round past it).
-    if !(x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y) {
-        return None;
-    }
-    let (y_last, up) = last.get();
-    let heads_up = if y_last == root.x {
-        up
-    } else {
-        p.residual_half(&root.x).1 // a start that was already a root
-    };
-    Some(newton::Root {
-        x,
-        jacobian: half::jacobian_in_angles(&root.jacobian, &root.x),
-        iterations: root.iterations,
-        residual: root.residual,
-        at: Some(half::At {
-            trig: half::HalfTrig::at(&root.x, p.tan0),
-            heads_up,
-        }),
-    })
+    let root = newton::newton(res, x, r1v, j, &search(lo, hi, s, COLD_BUDGET))?;
+    Some(tr.at_root(root))
 }
 
 /// Residual below which (‖r‖∞) the LM's iterate is handed to Newton–Broyden.
@@ -218,18 +219,10 @@ pub(super) fn handover(
     if !inside || r.amax() > HANDOVER {
         return None;
     }
-    let y = Vector2::new(tan(0.5 * x.x), tan(0.5 * x.y));
-    // ∂/∂τ = ∂/∂α · 2/(1+τ²), ∂/∂σ = ∂/∂α_z · 2/(1+σ²) (the chain rule of `half`).
-    let (da, dz) = (2.0 / (1.0 + y.x * y.x), 2.0 / (1.0 + y.y * y.y));
-    let jy = Matrix2::from_columns(&[j.column(0) * da, j.column(1) * dz]);
-    newton_half(
-        p,
-        (y, *r, jy),
-        (lo, hi),
-        half_box(p, &hi),
-        s,
-        HANDOVER_BUDGET,
-    )
+    let tr = Tracked::new(p, *x, Vector2::new(tan(0.5 * x.x), tan(0.5 * x.y)));
+    let res = |x: &Vector2<f64>| tr.residual(x);
+    let root = newton::newton(res, *x, *r, *j, &search(lo, hi, s, HANDOVER_BUDGET))?;
+    Some(tr.at_root(root))
 }
 
 #[cfg(test)]
@@ -238,10 +231,10 @@ mod tests {
     use crate::sfpe::problem::tests::{problem_at, test_sip};
 
     #[test]
-    fn the_half_angle_search_finds_a_root_in_angles() {
-        // The root found in (τ, σ) and mapped back to (α, α_z) satisfies eq. 27–28 in
-        // the angle form (libm's sines) to the solver's tolerance, inside the box, and
-        // agrees with the search in (α, α_z) where both find one (single-root falls).
+    fn the_tracked_search_finds_the_root_of_the_search_in_angles() {
+        // The search with residuals in carried half-angle tangents satisfies eq. 27–28
+        // in the angle form (libm's sines) to the solver's tolerance, its tangents are
+        // libm's at the root, and it finds the root of the search in angles.
         let sip = test_sip();
         let s = LmSettings::default();
         let (lo, hi) = (Vector2::new(0.0, -1.0), Vector2::new(1.05, 1.0));
@@ -254,12 +247,15 @@ mod tests {
                 ends.0.x > 0.0 && ends.1.x < 0.0,
                 "({theta}, {gamma}, {omega})"
             );
-            let Some(root) = half_angle(&p, ends, lo, hi, &s) else {
+            let mut b = bracket::Illinois::new((lo.x, ends.0), (hi.x, ends.1));
+            b.run(|a| p.residual_planar(a), ILLINOIS);
+            let Some(root) = newton_tracked(&p, &b, lo, hi, &s) else {
                 panic!("({theta}, {gamma}, {omega}): no root");
             };
             assert!(p.residual(&root.x).amax() < 1e-10, "{:?}", root.x);
-            let mut b = bracket::Illinois::new((lo.x, ends.0), (hi.x, ends.1));
-            b.run(|a| p.residual_planar(a), ILLINOIS);
+            let at = root.at.unwrap();
+            let y = Vector2::new(libm::tan(0.5 * root.x.x), libm::tan(0.5 * root.x.y));
+            assert!((at.trig.t - half::HalfTrig::at(&y, p.tan0).t).abs() < 1e-13);
             let x = Vector2::new(b.last.0, 0.0);
             let res = |x: &Vector2<f64>| p.residual(x);
             let j = Matrix2::from_columns(&[
@@ -276,5 +272,20 @@ mod tests {
             found += 1;
         }
         assert_eq!(found, 3);
+    }
+
+    #[test]
+    fn tan_half_sum_is_the_tangent_of_the_half_sum() {
+        // The addition formula with the short series (and libm beyond it) against
+        // libm's tan((a + δ)/2) directly, for steps from a forward difference to a
+        // Newton jump.
+        for k in 0..=200 {
+            let a = -1.0 + 2.0 * f64::from(k) / 200.0;
+            for d in [1e-7, -3e-4, 0.01, -0.059, 0.061, 0.4, -0.7] {
+                let got = tan_half_sum(libm::tan(0.5 * a), d);
+                let want = libm::tan(0.5 * (a + d));
+                assert!((got - want).abs() <= 4e-16 * want.abs().max(1.0), "{a} {d}");
+            }
+        }
     }
 }
