@@ -166,6 +166,27 @@ pub(crate) fn cube(
     }
 }
 
+/// Like [`cube`], without the copy: `(frames, count, k)` float64 in place (a copy only
+/// when the input is strided or not float64).
+pub(crate) fn cube_in<'py>(
+    what: &str,
+    obj: &Bound<'py, PyAny>,
+    k: usize,
+) -> Result<(usize, usize, Flat<'py>)> {
+    let arr = as_f64(what, obj)?;
+    let shape = arr.shape().to_vec();
+    match shape.as_slice() {
+        [a, b, kk] if *kk == k => Ok((*a, *b, flat_of(arr))),
+        _ => Err(Error::input(
+            what,
+            format!(
+                "expected shape (frames, count, {k}), got {}",
+                fmt_shape(&shape)
+            ),
+        )),
+    }
+}
+
 /// Checks that every array has `n` rows.
 pub(crate) fn same_length(n: usize, others: &[(&str, usize)]) -> Result<()> {
     for (what, len) in others {

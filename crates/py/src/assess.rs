@@ -4,7 +4,7 @@
 use nalgebra::{Vector2, Vector3};
 use poise::{
     Assessor, AssessorSettings, Contact, FootSample, FrontEndSettings, MAX_PLATES, MarkerFrontEnd,
-    MarkerMap, PlateSample, Preset, Role, Sample, Subject,
+    MarkerMap, Preset, Role, Sample, Subject,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -12,6 +12,7 @@ use pyo3::types::PyDict;
 use crate::arrays::{Col, Flat, Table, column, column_in, row, rows_in, same_length};
 use crate::chunked::{self, Plan};
 use crate::error::{Error, Result};
+use crate::recording;
 use crate::settings::merged;
 
 fn v3(a: [f64; 3]) -> Vector3<f64> {
@@ -237,7 +238,7 @@ pub(crate) fn assess_markers<'py>(
     warmup: usize,
 ) -> Result<Bound<'py, PyDict>> {
     let plan = Plan::new(threads, min_chunk, warmup)?;
-    let (frames, m, data) = crate::arrays::cube("markers", markers, 3)?;
+    let (frames, m, data) = crate::arrays::cube_in("markers", markers, 3)?;
     if m != labels.len() {
         return Err(Error::input(
             "markers",
@@ -270,8 +271,7 @@ pub(crate) fn assess_markers<'py>(
         )));
     }
     let fe: FrontEndSettings = merged("front_end", front_end)?;
-    let mut front =
-        MarkerFrontEnd::new(fe, map, rate).map_err(|e| Error::settings("front_end", e))?;
+    let front = MarkerFrontEnd::new(fe, map, rate).map_err(|e| Error::settings("front_end", e))?;
     let a = assessor(subject, settings)?;
     let pl = match plates.filter(|o| !o.is_none()) {
         None => None,
@@ -288,45 +288,16 @@ pub(crate) fn assess_markers<'py>(
             Some((np, pd))
         }
     };
-    let out = py.detach(move || {
-        // The front end (filters, event detectors) runs serially; its samples are then
-        // assessed in chunks like `assess` (serial below 2 * min_chunk samples).
-        let mut samples = Vec::with_capacity(frames);
-        let mut ev = Events::default();
-        let mut frame = vec![[0.0; 3]; m];
-        for f in 0..frames {
-            for (j, p) in frame.iter_mut().enumerate() {
-                let k = (f * m + j) * 3;
-                *p = [data[k], data[k + 1], data[k + 2]];
-            }
-            let mut ps: [Option<PlateSample>; MAX_PLATES] = [None; MAX_PLATES];
-            if let Some((np, pd)) = &pl {
-                for (j, slot) in ps.iter_mut().enumerate().take(*np) {
-                    let k = (f * np + j) * 5;
-                    *slot = Some(PlateSample {
-                        force: Vector3::new(pd[k], pd[k + 1], pd[k + 2]),
-                        cop: Vector2::new(pd[k + 3], pd[k + 4]),
-                    });
-                }
-            }
-            let o = front.push(t0 + f as f64 / rate, &frame, &ps);
-            ev.take(&o);
-            samples.extend(o.sample);
-        }
-        while let Some(s) = front.finish() {
-            samples.push(s);
-        }
-        let foot = FootSample::from_cop(Vector3::zeros(), Contact::Unknown);
-        let nan = Sample::new(f64::NAN, Vector3::zeros(), None, [foot; 2]);
-        let (cols, seams) = chunked::run(
-            &a,
-            samples.len(),
-            |i| samples.get(i).copied().unwrap_or(nan),
-            plan,
-        );
-        (cols, seams, ev)
-    });
-    let (cols, seams, ev) = out;
+    let (markers, _) = data.slice().as_chunks::<3>();
+    let frames = recording::Frames {
+        markers,
+        count: m,
+        plates: pl.as_ref().map(|(np, pd)| (*np, pd.as_slice())),
+        t0,
+        rate,
+        len: frames,
+    };
+    let (cols, seams, ev) = py.detach(|| recording::assess(frames, &front, &a, plan));
     let d = PyDict::new(py);
     let verdicts = cols.into_dict(py)?;
     seams.put(&verdicts)?;
@@ -339,7 +310,7 @@ pub(crate) fn assess_markers<'py>(
 
 /// Gait events and step metrics collected from the front end.
 #[derive(Default)]
-struct Events {
+pub(crate) struct Events {
     events: Vec<poise::GaitEvent>,
     steps: Vec<poise::StepMetrics>,
 }
@@ -349,7 +320,8 @@ fn side_code(s: poise::Side) -> i8 {
 }
 
 impl Events {
-    fn take(&mut self, o: &poise::FrameOutput) {
+    /// Keeps the events and the step of one frame.
+    pub(crate) fn take(&mut self, o: &poise::FrameOutput) {
         self.events.extend(o.events.iter().copied());
         self.steps.extend(o.step);
     }

@@ -66,8 +66,13 @@ impl Plan {
         })
     }
 
+    /// Whether `n` samples make one chunk (a serial run).
+    pub(crate) fn is_serial(&self, n: usize) -> bool {
+        self.bounds(n).len() <= 2
+    }
+
     /// Chunk boundaries `0 = b_0 < b_1 < ... < b_k = n` (one chunk when serial).
-    fn bounds(&self, n: usize) -> Vec<usize> {
+    pub(crate) fn bounds(&self, n: usize) -> Vec<usize> {
         let k = if self.threads <= 1 {
             1
         } else {
@@ -88,6 +93,14 @@ pub(crate) struct Seams {
 }
 
 impl Seams {
+    /// The seams of a serial run of `n` samples: one chunk, none re-run.
+    pub(crate) fn serial(n: usize) -> Self {
+        Self {
+            bounds: vec![0, n],
+            rerun: Vec::new(),
+        }
+    }
+
     /// Adds `_bounds` (int64 chunk boundaries) and `_rerun` (bool per seam) to a result
     /// dict (private: `poise.assess` drops them; the seam tests read them).
     pub(crate) fn put(self, d: &Bound<'_, PyDict>) -> Result<()> {
@@ -112,6 +125,29 @@ pub(crate) fn run<F>(proto: &Assessor, n: usize, sample: F, plan: Plan) -> (Verd
 where
     F: Fn(usize) -> Sample + Sync,
 {
+    let each = |from: usize, to: usize, take: &mut dyn FnMut(&Sample)| {
+        for i in from..to {
+            take(&sample(i));
+        }
+    };
+    run_after(proto, n, each, plan, || {})
+}
+
+/// [`run`] over samples that come as a stream: `each(from, to, take)` hands samples
+/// `from..to` to `take` in order (fewer at the end of the stream). `first` runs on one of
+/// the worker threads before it takes its first chunk (the marker front end's pass, which
+/// tells the other workers where their streams start).
+pub(crate) fn run_after<E, P>(
+    proto: &Assessor,
+    n: usize,
+    each: E,
+    plan: Plan,
+    first: P,
+) -> (VerdictColumns, Seams)
+where
+    E: Fn(usize, usize, &mut dyn FnMut(&Sample)) + Sync,
+    P: FnOnce() + Send,
+{
     let bounds = plan.bounds(n);
     let lens: Vec<usize> = bounds.windows(2).map(|w| w[1] - w[0]).collect();
     let mut cols = VerdictColumns::zeroed(n);
@@ -130,18 +166,30 @@ where
     let chunk = |j: usize, slot: &mut Slot<'_>, from: Option<StreamState>| {
         let (start, end) = (bounds[j], bounds[j + 1]);
         let mut a = *proto;
-        match from {
-            Some(state) => a.resume(state),
-            None if j > 0 => {
-                for i in start.saturating_sub(plan.warmup)..start {
-                    let _ = a.assess(&sample(i));
-                }
-                slot.warm = Some(a.stream_state());
+        // A chunk after the first starts from the true state, or warms up.
+        let warm_up = from.is_none() && j > 0;
+        let lead = match from {
+            Some(state) => {
+                a.resume(state);
+                start
             }
-            None => {}
-        }
-        for i in start..end {
-            slot.part.push(&a.assess(&sample(i)));
+            None if warm_up => start.saturating_sub(plan.warmup),
+            None => start,
+        };
+        let mut i = lead;
+        each(lead, end, &mut |s| {
+            if i < start {
+                let _ = a.assess(s);
+            } else {
+                if i == start && warm_up {
+                    slot.warm = Some(a.stream_state());
+                }
+                slot.part.push(&a.assess(s));
+            }
+            i += 1;
+        });
+        if warm_up && slot.warm.is_none() {
+            slot.warm = Some(a.stream_state());
         }
         slot.last = Some(a.stream_state());
     };
@@ -160,10 +208,15 @@ where
     };
     let threads = plan.threads.min(k);
     if threads <= 1 {
+        first();
         worker();
     } else {
         std::thread::scope(|s| {
-            for _ in 0..threads {
+            s.spawn(move || {
+                first();
+                worker();
+            });
+            for _ in 1..threads {
                 s.spawn(worker);
             }
         });

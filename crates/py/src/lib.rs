@@ -18,6 +18,7 @@ mod error;
 mod fpe;
 mod ik;
 mod io;
+mod recording;
 mod saddle;
 mod saddle_columns;
 mod settings;
