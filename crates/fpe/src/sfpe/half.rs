@@ -45,7 +45,13 @@ impl HalfTrig {
         let (qa, qz) = (1.0 + tau * tau, 1.0 + sig * sig);
         let (sa, ca) = (2.0 * tau / qa, (1.0 - tau * tau) / qa);
         let (sz, cz) = (2.0 * sig / qz, (1.0 - sig * sig) / qz);
-        let t = (tau / cz).max(tan0);
+        Self::from_sines(sa, ca, sz, cz, (tau / cz).max(tan0))
+    }
+
+    /// From the sines and cosines of α and α_z and t = tan θ⁻: cos θ⁻ = 1/√(1+t²),
+    /// sin θ⁻ = t cos θ⁻.
+    #[inline(always)]
+    pub(super) fn from_sines(sa: f64, ca: f64, sz: f64, cz: f64, t: f64) -> Self {
         let c = 1.0 / sqrt(1.0 + t * t);
         Self {
             sa,
@@ -65,20 +71,7 @@ impl Problem<'_> {
     /// `finish_verdict` reads it); NaN (and `false`) where eq. 21 or the impact has no
     /// solution. The same formulas as [`Problem::residual`] from rational sines.
     pub(super) fn residual_half(&self, y: &Vector2<f64>) -> (Vector2<f64>, bool) {
-        let h = HalfTrig::at(y, self.tan0);
-        let nan = (Vector2::repeat(f64::NAN), false);
-        let sip = self.sip;
-        let Some((w, g)) = sip.rates_at_sc(h.s, h.c, self.t0, self.k0, 1.0) else {
-            return nan;
-        };
-        let l = sip.length;
-        let b = (-h.sa * h.cz * l, -h.sa * h.sz * l, h.ca * l);
-        let Some((u, rhs)) = self.post_impact(h.s, h.c, w, g, b) else {
-            return nan;
-        };
-        let e = sip.upright_energy();
-        let te = 0.5 * u.dot(&rhs) + e * h.c;
-        (Vector2::new((te - e) / e, rhs.y / self.kref), u.x < 0.0)
+        self.residual_at(&HalfTrig::at(y, self.tan0))
     }
 }
 

@@ -3,6 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
+use super::half::HalfTrig;
 use crate::impact::{Impact, impact_sc};
 use crate::math::{atan, sin_cos, sqrt, tan};
 use crate::sip::{Sip, SipState};
@@ -79,25 +80,36 @@ impl Problem<'_> {
     /// KE⁺ = ½ u⁺ᵀ (Sᵀ𝕄ν⁻). The sign of ŷ″ is immaterial to both. The inertia terms
     /// are taken in the leg frame (aᵀ I_F b with a = R_yᵀ v), so I_W is never formed.
     pub(super) fn residual(&self, x: &Vector2<f64>) -> Vector2<f64> {
-        let nan = Vector2::repeat(f64::NAN);
-        let sip = self.sip;
+        self.residual_at(&self.trig(x)).0
+    }
+
+    /// The sines and cosines of the residual at x = (α, α_z): libm's of α and α_z, θ⁻'s
+    /// from tan θ⁻ = tan(α/2)/cos α_z = sin α/(1 + cos α)/cos α_z (floored at tan θ₀).
+    pub(super) fn trig(&self, x: &Vector2<f64>) -> HalfTrig {
         let (sa, ca) = sin_cos(x.x);
         let (sz, cz) = sin_cos(x.y);
-        let t = (sa / (1.0 + ca) / cz).max(self.tan0);
-        let c = 1.0 / sqrt(1.0 + t * t);
-        let s = t * c;
-        let Some((w, g)) = sip.rates_at_sc(s, c, self.t0, self.k0, 1.0) else {
+        HalfTrig::from_sines(sa, ca, sz, cz, (sa / (1.0 + ca) / cz).max(self.tan0))
+    }
+
+    /// Eq. 27–28 from the sines and cosines `h` of a step, and whether the pendulum
+    /// heads for upright after the impact (ω⁺ < 0 about ŷ″ = ẑ × r̂_BG, as the verdict
+    /// reads it); NaN (and `false`) where eq. 21 or the impact has no solution.
+    #[inline(always)]
+    pub(super) fn residual_at(&self, h: &HalfTrig) -> (Vector2<f64>, bool) {
+        let nan = (Vector2::repeat(f64::NAN), false);
+        let sip = self.sip;
+        let Some((w, g)) = sip.rates_at_sc(h.s, h.c, self.t0, self.k0, 1.0) else {
             return nan;
         };
         let l = sip.length;
         // r_BG = R_y(θ⁻) (−sin α cos α_z, −sin α sin α_z, cos α) L.
-        let Some((u, rhs)) = self.post_impact(s, c, w, g, (-sa * cz * l, -sa * sz * l, ca * l))
-        else {
+        let b = (-h.sa * h.cz * l, -h.sa * h.sz * l, h.ca * l);
+        let Some((u, rhs)) = self.post_impact(h.s, h.c, w, g, b) else {
             return nan;
         };
         let e = sip.upright_energy();
-        let te = 0.5 * u.dot(&rhs) + e * c;
-        Vector2::new((te - e) / e, rhs.y / self.kref)
+        let te = 0.5 * u.dot(&rhs) + e * h.c;
+        (Vector2::new((te - e) / e, rhs.y / self.kref), u.x < 0.0)
     }
 
     /// The post-impact rates u⁺ = (ω⁺, γ⁺) (in the heading frame, ŷ″ = ẑ × r̂_BG,h) and
