@@ -29,7 +29,7 @@ pub fn fast(data: &[u8]) -> Option<BodyState> {
 /// The compact layout in the schema's field order (what serde_json, poise and most
 /// writers produce): fixed text between the values, matched as it stands.
 fn compact(data: &[u8]) -> Option<BodyState> {
-    let mut s = Scan::new(data)?;
+    let mut s = Scan::new(data);
     let mut b = BodyState::default();
     s.lit(br#"{"timestamp":{"sec":"#)?;
     b.timestamp.sec = s.u32()?;
@@ -70,7 +70,7 @@ fn compact_vec3(s: &mut Scan<'_>) -> Option<Option<Vec3>> {
 
 /// Any member order, whitespace, missing options; known fields only.
 fn general(data: &[u8]) -> Option<BodyState> {
-    let mut s = Scan::new(data)?;
+    let mut s = Scan::new(data);
     let mut b = BodyState::default();
     let seen = s.object(|s, key| {
         Some(match key {

@@ -232,7 +232,7 @@ proptest! {
     #[test]
     fn exact_decimal_rounding_is_cores_parser(
         m in prop_oneof![any::<u64>(), 1u64 << 53..100_000_000_000_000_000, 0u64..1000],
-        e in -27i64..=19,
+        e in -27i64..=27,
     ) {
         let want: f64 = format!("{m}e{e}").parse().expect("parses");
         let got = crate::assess::json_scan::exact_decimal(m, e).expect("in range");
@@ -245,7 +245,7 @@ proptest! {
 #[test]
 fn exact_decimal_rounds_halfway_cases_to_even() {
     assert_eq!(crate::assess::json_scan::exact_decimal(5, -28), None);
-    assert_eq!(crate::assess::json_scan::exact_decimal(5, 20), None);
+    assert_eq!(crate::assess::json_scan::exact_decimal(5, 28), None);
     // 2^53 + 1 is halfway between 2^53 and 2^53 + 2: ties to even (2^53); +1 past it up.
     let tie = (1u64 << 53) + 1;
     for (m, e) in [(tie, 0), (tie * 10, -1), (tie * 1000, -3)] {
