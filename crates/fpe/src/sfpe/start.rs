@@ -201,7 +201,7 @@ fn newton_tracked(
 }
 
 /// Residual below which (‖r‖∞) the LM's iterate is handed to Newton–Broyden.
-const HANDOVER: f64 = 1e-3;
+const HANDOVER: f64 = 1e-2;
 /// Newton–Broyden iterations allowed from the LM's iterate before the LM goes on.
 const HANDOVER_BUDGET: u32 = 6;
 
