@@ -288,4 +288,45 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn the_lm_hand_over_keeps_the_lm_root() {
+        // The LM alone against the LM handing over to Newton–Broyden near its root, from
+        // the LM's start of the cold path (mid-box), on spinning falls from rest in tilt:
+        // the same outcome, and where the LM converges the same root to the solver's
+        // tolerance (the Newton step is taken only from ‖r‖∞ ≤ 10⁻²).
+        let sip = test_sip();
+        let s = LmSettings::default();
+        let (mut handed, mut converged) = (0, 0);
+        for a in 0..10 {
+            for g in 0..10 {
+                let theta = 0.05 + 0.02 * f64::from(a);
+                let p = problem_at(&sip, theta, -5.0 + f64::from(g), 0.3);
+                let (lo, hi) = (Vector2::new(2.0 * theta, -1.0), Vector2::new(1.05, 1.0));
+                let x0 = Vector2::new(0.5 * (lo.x + hi.x), 0.0);
+                let res = |x: &Vector2<f64>| p.residual(x);
+                let alone = crate::lm::solve_from(res, x0, None, lo, hi, &s, |_, _, _| None);
+                let mut used = false;
+                let over = |x: &Vector2<f64>, r: &Vector2<f64>, j: &Matrix2<f64>| {
+                    let root = handover(&p, (x, r, j), (lo, hi), &s)?;
+                    used = true;
+                    Some((root.x, root.residual))
+                };
+                let with = crate::lm::solve_from(res, x0, None, lo, hi, &s, over);
+                handed += usize::from(used);
+                if alone.status == crate::lm::LmStatus::Converged {
+                    converged += 1;
+                    assert_eq!(with.status, alone.status);
+                    assert!(
+                        (with.x - alone.x).amax() < 1e-9,
+                        "{:?} {:?}",
+                        with.x,
+                        alone.x
+                    );
+                    assert!(p.residual(&with.x).amax() <= 1e-10);
+                }
+            }
+        }
+        assert!(converged > 30 && handed > 30, "{converged} {handed}");
+    }
 }
