@@ -176,6 +176,33 @@ impl<'a> Scan<'a> {
 
     /// A non-negative JSON integer that fits `u32` (what serde reads into a `u32`).
     pub(crate) fn u32(&mut self) -> Option<u32> {
+        self.u32_short().or_else(|| self.u32_general())
+    }
+
+    /// [`Scan::u32`] of 1–16 plain digits without a leading zero, followed by neither a
+    /// fraction nor an exponent (`{"sec":12,"nsec":345000000}`); `None` for anything
+    /// else, which the general scanner reads again.
+    fn u32_short(&mut self) -> Option<u32> {
+        let j = self.i;
+        let (n1, v1) = digit_run(self.b, j);
+        let (n2, v2) = if n1 == 8 {
+            digit_run(self.b, j + 8)
+        } else {
+            (0, 0)
+        };
+        let n = n1 + n2;
+        let leading_zero = n > 1 && self.b.get(j) == Some(&b'0');
+        let after = self.b.get(j + n).copied();
+        if n == 0 || n2 == 8 || leading_zero || matches!(after, Some(b'.' | b'e' | b'E')) {
+            return None;
+        }
+        let v = u32::try_from(v1 * POW10_U64[n2] + v2).ok()?;
+        self.i = j + n;
+        Some(v)
+    }
+
+    /// [`Scan::u32`] of any JSON number.
+    fn u32_general(&mut self) -> Option<u32> {
         let n = self.number()?;
         if !n.integer || n.negative || !n.exact || n.exp10 != 0 {
             return None;
@@ -329,6 +356,43 @@ mod tests {
             } else if let Some(short) = read(&text, true) {
                 prop_assert_eq!(Some(short), general, "{}", text);
             }
+        }
+    }
+
+    proptest! {
+        /// The short `u32` path reads what the general scanner reads, where it answers.
+        #[test]
+        fn short_u32_reads_what_the_general_scanner_reads(
+            text in "-?[0-9]{0,18}([.eE][0-9+-]{0,3})?[,} ]{0,3}",
+        ) {
+            let general = {
+                let mut s = Scan::new(text.as_bytes());
+                s.u32_general().map(|v| (v, s.i))
+            };
+            let mut s = Scan::new(text.as_bytes());
+            if let Some(v) = s.u32_short() {
+                prop_assert_eq!(Some((v, s.i)), general, "{}", text);
+            }
+        }
+    }
+
+    #[test]
+    fn short_u32_edge_cases() {
+        for (text, want) in [
+            ("0,", Some(0)),
+            ("7}", Some(7)),
+            ("999999999}", Some(999_999_999)),
+            ("4294967295,", Some(u32::MAX)),
+            ("4294967296,", None),
+            ("01,", Some(0)), // "0", then the caller meets "1"
+            ("1.0,", None),
+            ("1e3,", None),
+            ("-1,", None),
+        ] {
+            let mut s = Scan::new(text.as_bytes());
+            assert_eq!(s.u32(), want, "{text}");
+            let mut g = Scan::new(text.as_bytes());
+            assert_eq!(g.u32_general(), want, "{text}");
         }
     }
 
