@@ -27,7 +27,7 @@ mod types;
 use nalgebra::Vector2;
 
 use crate::error::{FpeError, Quantity, finite};
-use crate::lm::{self, LmStatus};
+use crate::lm::LmStatus;
 use crate::math::{sqrt, tan};
 use crate::sip::{Sip, SipState};
 use finish::finish;
@@ -269,7 +269,6 @@ fn solve_falling(
     }
     let (lo, hi) = (Vector2::new(a_lo, -az), Vector2::new(a_hi, az));
     let tol = settings.lm.tolerance;
-    let res = |x: &Vector2<f64>| p.residual(x);
     // Warm start: the caller's previous root, Newton–Broyden from its Jacobian.
     let (mut root, mut warm_from) = (None, None);
     if fast && let Some(h) = hint.as_deref() {
@@ -306,16 +305,7 @@ fn solve_falling(
         }
         return Ok(r);
     }
-    // Near its root the LM hands over to Newton–Broyden (the same root, fewer
-    // residuals); the reference keeps the LM alone.
-    let mut handed: Option<newton::Root> = None;
-    let handover = |x: &Vector2<f64>, r: &Vector2<f64>, j: &nalgebra::Matrix2<f64>| {
-        let root = start::handover(&p, (x, r, j), (lo, hi), &settings.lm).filter(|_| fast)?;
-        handed = Some(root);
-        Some((root.x, root.residual))
-    };
-    let a0 = Vector2::new(a0, 0.0);
-    let out = lm::solve_from(res, a0, r_a0, lo, hi, &settings.lm, handover);
+    let (out, at) = start::lm(&p, (a0, r_a0), (lo, hi), &settings.lm, fast);
     result.iterations = out.iterations;
     result.status = match out.status {
         LmStatus::Converged => SfpeStatus::OneStep,
@@ -324,7 +314,7 @@ fn solve_falling(
         _ if out.x.y.abs() >= az - 1e-9 => SfpeStatus::MomentumUnbalanced,
         _ => SfpeStatus::NoConvergence,
     };
-    let mut r = finish(out.x, handed.as_ref().and_then(|h| h.at.as_ref()), result);
+    let mut r = finish(out.x, at.as_ref(), result);
     if !m.verdict_only
         && r.status == SfpeStatus::OneStep
         && r.step.post.omega * r.step.post.theta >= 0.0

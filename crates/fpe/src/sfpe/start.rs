@@ -158,10 +158,15 @@ impl<'p, 'a> Tracked<'p, 'a> {
 
     /// The root `root` with what the finish reads there (the trig and ω⁺'s sign).
     fn at_root(&self, mut root: newton::Root) -> newton::Root {
-        if self.last.get().0 != root.x {
-            let _ = self.residual(&root.x); // a start that was already a root
+        let (x, mut y, mut heads_up) = self.last.get();
+        if x != root.x {
+            // A start that was already a root (the last point was a forward difference).
+            y = Vector2::new(
+                tan_half_sum(y.x, root.x.x - x.x),
+                tan_half_sum(y.y, root.x.y - x.y),
+            );
+            heads_up = self.p.residual_half(&y).1;
         }
-        let (_, y, heads_up) = self.last.get();
         root.at = Some(half::At {
             trig: half::HalfTrig::at(&y, self.p.tan0),
             heads_up,
@@ -200,6 +205,30 @@ fn newton_tracked(
     Some(tr.at_root(root))
 }
 
+/// The bounded LM of [`crate::lm`] from (α, 0) = (`a0`, 0) (its residual there when
+/// known) on the box, handing over near its root to Newton–Broyden ([`handover`]; the
+/// same root, fewer residuals) unless `fast` is off (the reference keeps the LM alone);
+/// in its own frame, off the stack of the answer's evaluation. The outcome, and what
+/// the finish reads at a root the hand-over found.
+#[inline(never)]
+pub(super) fn lm(
+    p: &Problem<'_>,
+    (a0, r_a0): (f64, Option<Vector2<f64>>),
+    (lo, hi): (Vector2<f64>, Vector2<f64>),
+    s: &LmSettings,
+    fast: bool,
+) -> (crate::lm::LmOutcome<2>, Option<half::At>) {
+    let mut at = None;
+    let over = |x: &Vector2<f64>, r: &Vector2<f64>, j: &Matrix2<f64>| {
+        let root = handover(p, (x, r, j), (lo, hi), s).filter(|_| fast)?;
+        at = root.at;
+        Some((root.x, root.residual))
+    };
+    let res = |x: &Vector2<f64>| p.residual(x);
+    let out = crate::lm::solve_from(res, Vector2::new(a0, 0.0), r_a0, lo, hi, s, over);
+    (out, at)
+}
+
 /// Residual below which (‖r‖∞) the LM's iterate is handed to Newton–Broyden.
 const HANDOVER: f64 = 1e-2;
 /// Newton–Broyden iterations allowed from the LM's iterate before the LM goes on.
@@ -209,6 +238,7 @@ const HANDOVER_BUDGET: u32 = 6;
 /// the box [lo, hi] with ‖r‖∞ ≤ [`HANDOVER`] and its forward-difference Jacobian `j`
 /// (in angles), Newton–Broyden in (τ, σ) to the root the LM is converging to; `None`
 /// (the LM goes on as before) when it gives up.
+#[inline(never)]
 pub(super) fn handover(
     p: &Problem<'_>,
     (x, r, j): (&Vector2<f64>, &Vector2<f64>, &Matrix2<f64>),
