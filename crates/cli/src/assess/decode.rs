@@ -48,6 +48,19 @@ impl ChannelKind {
     }
 }
 
+impl ChannelKind {
+    /// The kind with its label or reason left empty: what the per-message dispatch needs,
+    /// without copying text (no allocation).
+    #[must_use]
+    pub fn without_text(&self) -> Self {
+        match self {
+            Self::PointStamped(_) => Self::PointStamped(String::new()),
+            Self::Unsupported(_) => Self::Unsupported(String::new()),
+            k => k.clone(),
+        }
+    }
+}
+
 /// Classifies a channel by its schema name and encoding and its message encoding.
 #[must_use]
 pub fn classify(

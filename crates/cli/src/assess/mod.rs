@@ -10,6 +10,7 @@ pub mod body_json;
 pub mod decode;
 pub mod engine;
 pub mod geometry;
+pub mod ids;
 mod json_scan;
 pub mod output;
 pub mod run;

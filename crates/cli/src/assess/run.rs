@@ -1,13 +1,12 @@
 //! The MCAP visitor of `poise assess`: channels, decoding, grouping of per-marker topics,
 //! force plates joined to the marker frame of the same log time.
 
-use std::collections::HashMap;
-
 use mcap::records::{Channel, MessageHeader, SchemaHeader};
 use poise::MAX_PLATES;
 
 use super::decode::{self, ChannelKind};
 use super::engine::{Engine, Frame, Sink, plate};
+use super::ids::ChannelMap;
 use super::summary::Summary;
 use crate::mcap_io::{SkippedChunk, Visitor};
 
@@ -24,9 +23,9 @@ pub struct ChannelInfo {
 
 /// The visitor: decodes, groups and hands samples to the [`Engine`].
 pub struct Run<S: Sink> {
-    schemas: HashMap<u16, (String, String)>,
+    schemas: ChannelMap<(String, String)>,
     /// Channels by id.
-    pub channels: HashMap<u16, ChannelInfo>,
+    pub channels: ChannelMap<ChannelInfo>,
     /// The engine.
     pub engine: Engine,
     /// The outputs.
@@ -39,7 +38,7 @@ pub struct Run<S: Sink> {
     /// Plates that arrived before the frame of their log time.
     early_plates: Option<(u64, [Option<poise::PlateSample>; MAX_PLATES])>,
     /// PointStamped grouping: marker label → column, frame being collected and its stamp.
-    point_columns: HashMap<u16, usize>,
+    point_columns: ChannelMap<usize>,
     point_frame: Option<(u64, Frame)>,
     /// Last message: (channel, log time), for the damage report.
     pub last: Option<(u16, u64)>,
@@ -64,15 +63,15 @@ impl<S: Sink> Run<S> {
     pub fn new(engine: Engine, mut sink: S) -> Self {
         sink.subject(&engine.settings().subject);
         Self {
-            schemas: HashMap::new(),
-            channels: HashMap::new(),
+            schemas: ChannelMap::default(),
+            channels: ChannelMap::default(),
             engine,
             sink,
             summary: Summary::default(),
             primary: None,
             pending: None,
             early_plates: None,
-            point_columns: HashMap::new(),
+            point_columns: ChannelMap::default(),
             point_frame: None,
             last: None,
             subject_from_log: true,
@@ -280,7 +279,7 @@ impl<S: Sink> Visitor for Run<S> {
             self.summary.orphan_messages += 1;
             return Ok(());
         };
-        let kind = info.kind.clone();
+        let kind = info.kind.without_text();
         if kind.is_sample() {
             let mine = *self.primary.get_or_insert(h.channel_id);
             let grouped = matches!(kind, ChannelKind::PointStamped(_))
@@ -381,7 +380,7 @@ impl<S: Sink> Visitor for Run<S> {
     }
 }
 
-fn info_schema(channels: &HashMap<u16, ChannelInfo>, id: u16) -> String {
+fn info_schema(channels: &ChannelMap<ChannelInfo>, id: u16) -> String {
     channels
         .get(&id)
         .map_or_else(String::new, |c| c.schema.clone())
