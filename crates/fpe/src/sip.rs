@@ -89,6 +89,17 @@ pub fn inertia_in_leg_frame(body_inertia: &Matrix3<f64>, psi: f64) -> Matrix3<f6
     yaw_inertia(body_inertia, s, c)
 }
 
+/// (sin π, cos π) as `libm::sincos(π)` gives them (sin π is the rounding of π's
+/// representation error, not 0).
+const SIN_COS_PI: (f64, f64) = (1.224_646_799_147_353_2e-16, -1.0);
+
+/// [`inertia_in_leg_frame`] at ψ = π (a COG re-expressed past the top), the same values
+/// without the argument reduction of sincos(π).
+#[must_use]
+pub(crate) fn inertia_yawed_by_pi(body_inertia: &Matrix3<f64>) -> Matrix3<f64> {
+    yaw_inertia(body_inertia, SIN_COS_PI.0, SIN_COS_PI.1)
+}
+
 /// R I Rᵀ for R = R_z with sine `s` and cosine `c`, the products of the matrix product
 /// `rot_z(ψ) * I * rot_z(ψ)ᵀ` in its order of summation with those by R's structural
 /// zeros and ones left out (x·1 = x, x + 0·y = x: the same values; session 5).
@@ -349,6 +360,20 @@ pub fn landing_alpha(theta: f64, alpha_z: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sin_cos_of_pi_is_libms() {
+        let (s, c) = libm::sincos(core::f64::consts::PI);
+        assert_eq!(
+            (s.to_bits(), c.to_bits()),
+            (SIN_COS_PI.0.to_bits(), SIN_COS_PI.1.to_bits())
+        );
+        let i = Matrix3::new(11.0, 0.5, 0.8, 0.5, 12.0, -0.6, 0.8, -0.6, 1.4);
+        assert_eq!(
+            inertia_yawed_by_pi(&i),
+            inertia_in_leg_frame(&i, core::f64::consts::PI)
+        );
+    }
 
     #[test]
     fn yawed_inertia_is_the_matrix_product_to_the_bit() {

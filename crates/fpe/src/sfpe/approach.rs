@@ -19,7 +19,7 @@
 
 use super::problem::GL8;
 use crate::math::sin_cos;
-use crate::sip::{Sip, SipState, inertia_in_leg_frame};
+use crate::sip::{Sip, SipState, inertia_yawed_by_pi};
 
 /// How far past the top the flight over it is followed before it counts as falling
 /// (rad): small against the steps it is followed by, large against round-off.
@@ -159,7 +159,7 @@ pub(super) fn approach(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Optio
         gamma: ga,
         omega: -om,
     };
-    let inertia = inertia_in_leg_frame(&sip.inertia, core::f64::consts::PI);
+    let inertia = inertia_yawed_by_pi(&sip.inertia);
     Some(Approach::Falls(Sip { inertia, ..*sip }, flip, t))
 }
 

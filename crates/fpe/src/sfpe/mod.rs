@@ -216,7 +216,7 @@ fn advance_to_fall(sip: &Sip, now: &SipState, dt: f64) -> Option<(Sip, SipState,
                 gamma: st.gamma,
                 omega: -st.omega,
             };
-            let inertia = crate::sip::inertia_in_leg_frame(&sip.inertia, core::f64::consts::PI);
+            let inertia = crate::sip::inertia_yawed_by_pi(&sip.inertia);
             return Some((Sip { inertia, ..*sip }, flip, t));
         }
     }
