@@ -39,9 +39,18 @@ pub(super) enum Approach {
     NotFalling,
 }
 
+/// (sin θ, cos θ) at θ = 0 and at θ = −[`PAST_TOP`] as `libm::sincos` gives them
+/// (tested), for the two tilts every pass over the top evaluates.
+const SC_TOP: (f64, f64) = (0.0, 1.0);
+const SC_PAST_TOP: (f64, f64) = (-0.000_999_999_833_333_341_7, 0.999_999_500_000_041_7);
+
 /// f(θ) = ω² M_eff and f′(θ), `None` where M_γγ vanishes.
 fn radicand(sip: &Sip, t0: f64, k0: f64, theta: f64) -> Option<(f64, f64)> {
-    let (s, c) = sin_cos(theta);
+    radicand_sc(sip, t0, k0, sin_cos(theta))
+}
+
+/// [`radicand`] from (sin θ, cos θ).
+fn radicand_sc(sip: &Sip, t0: f64, k0: f64, (s, c): (f64, f64)) -> Option<(f64, f64)> {
     let m = sip.mass_matrix_sc(s, c);
     let dm = sip.mass_matrix_dtheta_sc(s, c);
     let mgg = m[(1, 1)];
@@ -90,7 +99,7 @@ fn turning_point(sip: &Sip, t0: f64, k0: f64, theta0: f64) -> Option<f64> {
 /// energy and vertical momentum `(t0, k0)`) begins its fall, without the quadrature of its time: 0 over the top,
 /// else the turning point — the θ of [`approach`]'s `Falls` up to the ε past the top.
 pub(super) fn fall_tilt(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Option<f64> {
-    if radicand(sip, t0, k0, 0.0)?.0 > 0.0 {
+    if radicand_sc(sip, t0, k0, SC_TOP)?.0 > 0.0 {
         return Some(0.0);
     }
     turning_point(sip, t0, k0, now.theta)
@@ -100,10 +109,10 @@ pub(super) fn fall_tilt(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Opti
 /// are its total energy and vertical momentum ([`Sip::energy_and_momentum`], J and
 /// kg m²/s).
 pub(super) fn approach(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Option<Approach> {
-    let (f0, _) = radicand(sip, t0, k0, 0.0)?;
+    let (f0, _) = radicand_sc(sip, t0, k0, SC_TOP)?;
     let over_top = f0 > 0.0;
     let end = if over_top {
-        if radicand(sip, t0, k0, -PAST_TOP)?.0 <= 0.0 {
+        if radicand_sc(sip, t0, k0, SC_PAST_TOP)?.0 <= 0.0 {
             return None; // a turning point just past the top: leave it to RK4
         }
         -PAST_TOP
@@ -152,7 +161,7 @@ pub(super) fn approach(sip: &Sip, now: &SipState, (t0, k0): (f64, f64)) -> Optio
         };
         return st.is_finite().then_some(Approach::Falls(*sip, st, t));
     }
-    let (om, ga) = sip.rates_at(end, t0, k0, -1.0)?;
+    let (om, ga) = sip.rates_at_sc(SC_PAST_TOP.0, SC_PAST_TOP.1, t0, k0, -1.0)?; // end = −ε
     let flip = SipState {
         theta_z: theta_z + core::f64::consts::PI,
         theta: -end,
@@ -184,6 +193,13 @@ mod tests {
             s = rk4(sip, &s, dt);
         }
         rk4(sip, &s, t - f64::from(n) * dt)
+    }
+
+    #[test]
+    fn the_tilts_of_a_pass_over_the_top_have_libms_sines() {
+        let bits = |(s, c): (f64, f64)| (s.to_bits(), c.to_bits());
+        assert_eq!(bits(sin_cos(0.0)), bits(SC_TOP));
+        assert_eq!(bits(sin_cos(-PAST_TOP)), bits(SC_PAST_TOP));
     }
 
     #[test]
