@@ -213,8 +213,9 @@ impl StepAdvisor {
             }
         };
         let axis = Vector3::new(-uy, ux, 0.0);
-        let body_axis =
-            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -input.heading) * axis;
+        // R_z(−heading) · axis, written out (axis has no z component).
+        let (sh, ch) = crate::math::sin_cos(-input.heading);
+        let body_axis = Vector3::new(ch * axis.x - sh * axis.y, sh * axis.x + ch * axis.y, 0.0);
         let i_perp = body_axis.dot(&(self.body.inertia * body_axis)).max(0.0);
         let planar = PlanarState {
             x: rel.x * ux + rel.y * uy,
