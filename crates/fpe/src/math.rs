@@ -92,7 +92,8 @@ pub(crate) fn cbrt(x: f64) -> f64 {
 /// Angle wrapped to (−π, π], in radians.
 #[inline]
 pub(crate) fn wrap_angle(a: f64) -> f64 {
-    atan2(sin(a), cos(a))
+    let (s, c) = sin_cos(a); // = (sin a, cos a) to the bit, one argument reduction
+    atan2(s, c)
 }
 
 #[cfg(test)]
