@@ -229,7 +229,11 @@ impl Sip {
     /// cos).
     #[must_use]
     pub(crate) fn energy_and_momentum(&self, st: &SipState) -> (f64, f64) {
-        let (s, c) = sin_cos(st.theta);
+        self.energy_and_momentum_sc(st, sin_cos(st.theta))
+    }
+
+    /// [`Sip::energy_and_momentum`] from (sin θ, cos θ) of the state's tilt.
+    pub(crate) fn energy_and_momentum_sc(&self, st: &SipState, (s, c): (f64, f64)) -> (f64, f64) {
         let m = self.mass_matrix_sc(s, c);
         let u = Vector2::new(st.omega, st.gamma);
         let te = 0.5 * u.dot(&(m * u)) + self.mass * self.gravity * self.length * c;

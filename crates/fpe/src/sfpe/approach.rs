@@ -44,6 +44,18 @@ pub(super) enum Approach {
 const SC_TOP: (f64, f64) = (0.0, 1.0);
 const SC_PAST_TOP: (f64, f64) = (-0.000_999_999_833_333_341_7, 0.999_999_500_000_041_7);
 
+/// tan ε = tan(−(−ε)) as `libm::tan` gives it (tested), ε = [`PAST_TOP`].
+const TAN_PAST_TOP: f64 = 0.001_000_000_333_333_466_8;
+
+/// (sin θ, cos θ) and tan θ of a fall's first tilt `theta` (rad): libm's, as constants at
+/// θ = ε = [`PAST_TOP`], where every fall past the top starts (the same bits).
+pub(super) fn tilt_trig(theta: f64) -> ((f64, f64), f64) {
+    if theta == PAST_TOP {
+        return ((-SC_PAST_TOP.0, SC_PAST_TOP.1), TAN_PAST_TOP);
+    }
+    (sin_cos(theta), crate::math::tan(theta))
+}
+
 /// f(θ) = ω² M_eff and f′(θ), `None` where M_γγ vanishes.
 fn radicand(sip: &Sip, t0: f64, k0: f64, theta: f64) -> Option<(f64, f64)> {
     radicand_sc(sip, t0, k0, sin_cos(theta))
@@ -200,6 +212,9 @@ mod tests {
         let bits = |(s, c): (f64, f64)| (s.to_bits(), c.to_bits());
         assert_eq!(bits(sin_cos(0.0)), bits(SC_TOP));
         assert_eq!(bits(sin_cos(-PAST_TOP)), bits(SC_PAST_TOP));
+        let (sc, t) = tilt_trig(PAST_TOP);
+        assert_eq!(bits(sc), bits(sin_cos(PAST_TOP)));
+        assert_eq!(t.to_bits(), libm::tan(PAST_TOP).to_bits());
     }
 
     #[test]

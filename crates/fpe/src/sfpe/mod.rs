@@ -28,7 +28,7 @@ use nalgebra::Vector2;
 
 use crate::error::{FpeError, Quantity, finite};
 use crate::lm::LmStatus;
-use crate::math::{sqrt, tan};
+use crate::math::sqrt;
 use crate::sip::{Sip, SipState};
 use finish::finish;
 use problem::Problem;
@@ -237,13 +237,14 @@ fn solve_falling(
         theta_z: 0.0,
         ..*now
     };
-    let (t0, k0) = sip.energy_and_momentum(&rest);
+    let (sc0, tan0) = approach::tilt_trig(now.theta);
+    let (t0, k0) = sip.energy_and_momentum_sc(&rest, sc0);
     let p = Problem {
         sip,
         t0,
         k0,
         theta0: now.theta,
-        tan0: tan(now.theta),
+        tan0,
         kref: sip.mass * sip.length * sqrt(sip.gravity * sip.length),
     };
     let finish = |x, at, result| finish(&p, now, x, at, result, m.verdict_only);
