@@ -29,10 +29,12 @@ pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
     let mut pts = [Vector2::zeros(); 10];
     let mut n = 0;
+    let mut feet = 0;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
     for f in &s.feet {
         let loaded = f.contact.loaded().unwrap_or(!any_known);
         if loaded {
+            feet += 1;
             let (points, count) = foot_points(f, subject);
             for &p in points.iter().take(count) {
                 if let Some(slot) = pts.get_mut(n) {
@@ -43,10 +45,23 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
         }
     }
     // An error leaves no vertices: the margins stay NaN.
-    let _ = support.update_hull(pts.get(..n).unwrap_or(&[]));
+    let _ = if let (1, [back_left, back_right, front_left, front_right]) =
+        (feet, pts.get(..n).unwrap_or(&[]))
+    {
+        // One foot's rectangle (no markers): counter-clockwise, its hull without the
+        // sort. (A foot with markers is not tried: on the treadmill trial 72 % of them
+        // are not convex — MT2 next to the toe — and the check would only add to the
+        // general hull.)
+        support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
+    } else {
+        support.update_hull(pts.get(..n).unwrap_or(&[]))
+    };
 }
 
-/// The ground points of one foot and how many there are (5 with markers, 4 without).
+/// The ground points of one foot and how many there are (5 with markers, 4 without), in
+/// the order heel to toe (nearly sorted along the walk: the general hull's insertion
+/// sort has little to move). The rectangle's corners are back left, back right, front
+/// left, front right.
 fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) {
     let cop = f.cop.xy();
     let toe = f.toe.map(|t| t.xy());
@@ -60,6 +75,7 @@ fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) 
         }
         _ => Vector2::x(),
     };
+    // To the left of the foot's axis.
     let lateral = Vector2::new(-axis.y, axis.x);
     let half_w = 0.5 * subject.foot_width;
     match (heel, f.mt1, f.mt5, toe) {

@@ -148,6 +148,84 @@ pub(crate) fn monotone_chain<const N: usize>(
     Ok(tol)
 }
 
+/// The hull of points given in strictly convex counter-clockwise order, without sorting:
+/// pushes them into `poly` (emptied first) from the lowest-x (then lowest-y) one, as
+/// [`monotone_chain`] would, and returns the same tolerance; `None` (nothing pushed) when
+/// the order is not confirmed: fewer than 3 or more than `N` points, a non-finite one,
+/// or a turn `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` anywhere around the polygon.
+///
+/// Why the vertices are then the chain's: the computed orient of any three of these
+/// points is within 8ε·L² of the exact value (differences of floats are correctly
+/// rounded, relative to the difference), far below tol.area = L²·10⁻¹²; every exact
+/// consecutive turn therefore exceeds tol.area by more than that error, and so does the
+/// exact orient of any three vertices in counter-clockwise order (the smallest triangle
+/// on the vertices of a convex polygon has three consecutive ones: the distance to a
+/// chord or an edge line is unimodal along the boundary). So each of the chain's tests
+/// comes out as in exact arithmetic, where the chain keeps every vertex of a strictly
+/// convex polygon, counter-clockwise from the sorted first.
+pub(crate) fn convex_ccw<const N: usize>(
+    points: &[Vector2<f64>],
+    poly: &mut ConvexPolygon<N>,
+) -> Option<Tolerance> {
+    let n = points.len();
+    if n < 3 || n > N {
+        return None;
+    }
+    let first = points.first()?;
+    let (mut lo, mut hi) = (*first, *first);
+    let mut start = 0;
+    for (i, p) in points.iter().enumerate() {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        lo.y = if p.y < lo.y { p.y } else { lo.y };
+        hi.y = if p.y > hi.y { p.y } else { hi.y };
+        hi.x = if p.x > hi.x { p.x } else { hi.x };
+        if before(p, &points[start]) {
+            start = i;
+        }
+    }
+    lo.x = points[start].x;
+    // The chain's tolerance: x from the first to the last sorted point, y from its
+    // extremes, in the same expression.
+    let tol = tolerance((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y)).ok()?;
+    // Counter-clockwise from the first sorted point.
+    let ccw = || {
+        let (head, tail) = points.split_at(start);
+        tail.iter().chain(head)
+    };
+    // Left turns all round, and (x, y) rising from the first sorted point to the last
+    // and falling back: a simple convex polygon turning once (left turns alone allow a
+    // star that winds twice).
+    let wrap = |i: usize| if i >= n { i - n } else { i };
+    let (mut a, mut b) = (points[wrap(start + n - 2)], points[wrap(start + n - 1)]);
+    let mut rising = true;
+    for (k, c) in ccw().enumerate() {
+        if orient(&a, &b, c) <= 2.0 * tol.area {
+            return None;
+        }
+        // Step b → c (the first closes the polygon onto the first sorted point).
+        if k > 0 {
+            if before(&b, c) {
+                if !rising {
+                    return None;
+                }
+            } else {
+                rising = false;
+                if !before(c, &b) {
+                    return None;
+                }
+            }
+        }
+        (a, b) = (b, *c);
+    }
+    poly.clear();
+    for p in ccw() {
+        poly.push(*p).ok()?;
+    }
+    Some(tol)
+}
+
 /// Gift wrapping (Jarvis march), O(n·h), no buffer, for any number of finite points:
 /// pushes the hull vertices into `poly` (emptied first), counter-clockwise from the
 /// lowest-x (then lowest-y) point. Errors: `TooManyVertices`, `DegenerateGeometry`.
@@ -196,4 +274,55 @@ pub(crate) fn gift_wrap<const N: usize>(
     }
     // Gift wrapping must close within n steps; not closing means numerical trouble.
     Err(ZmpError::DegenerateGeometry)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A regular `n`-gon (n ≤ 12) of radius `r` about `c`, counter-clockwise from angle
+    /// `phase`, in the first `n` slots.
+    fn regular(n: usize, r: f64, c: Vector2<f64>, phase: f64) -> [Vector2<f64>; 12] {
+        let mut out = [Vector2::zeros(); 12];
+        for (k, p) in out.iter_mut().enumerate().take(n) {
+            let a = phase + core::f64::consts::TAU * k as f64 / n as f64;
+            *p = c + Vector2::new(r * libm::cos(a), r * libm::sin(a));
+        }
+        out
+    }
+
+    /// The short cut is taken on clearly convex outlines (the integration tests compare
+    /// its vertices with the general hull's; here: that it is not always the fallback),
+    /// and refused on the same outline clockwise or with a reflex vertex.
+    #[test]
+    fn clearly_convex_outlines_take_the_short_cut() {
+        for n in 3..=12 {
+            for (r, c) in [
+                (0.1, Vector2::new(0.0, 0.0)),
+                (1e-4, Vector2::new(2473.0, -1.0)),
+                (30.0, Vector2::new(-5.0, 7.0)),
+            ] {
+                let all = regular(n, r, c, 0.3);
+                let pts = &all[..n];
+                let mut fast = ConvexPolygon::<12>::default();
+                let mut chain = ConvexPolygon::<12>::default();
+                assert!(convex_ccw(pts, &mut fast).is_some(), "n = {n}, r = {r}");
+                monotone_chain(pts, &mut chain).unwrap();
+                assert_eq!(fast.vertices(), chain.vertices());
+                let mut cw = all;
+                cw[..n].reverse();
+                assert!(convex_ccw(&cw[..n], &mut fast).is_none());
+                if n >= 4 {
+                    // Vertex 1 at the centre: on the chord 0–2 (n = 4) or inside it.
+                    let mut dented = all;
+                    dented[1] = c;
+                    assert!(convex_ccw(&dented[..n], &mut fast).is_none());
+                }
+            }
+        }
+        // A pentagram: left turns all round, but it winds twice.
+        let five = regular(5, 1.0, Vector2::zeros(), 0.0);
+        let star = [five[0], five[2], five[4], five[1], five[3]];
+        assert!(convex_ccw::<12>(&star, &mut ConvexPolygon::default()).is_none());
+    }
 }

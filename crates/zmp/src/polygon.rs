@@ -136,6 +136,18 @@ impl<const N: usize> ConvexPolygon<N> {
         self.close_checked(tol)
     }
 
+    /// Makes `self` the convex hull of `points` that the caller has in counter-clockwise
+    /// convex order (a foot's sole outline): the same vertices and errors as
+    /// [`ConvexPolygon::update_hull`], without its sort and chain when every turn of
+    /// the outline is clearly convex (more than twice the collinearity tolerance) —
+    /// anything else, e.g. a marker inside the outline, takes the general hull.
+    pub fn update_hull_ccw(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
+        match hull::convex_ccw(points, self) {
+            Some(tol) => self.close_checked(tol),
+            None => self.update_hull(points),
+        }
+    }
+
     /// Forgets the vertices.
     pub(crate) fn clear(&mut self) {
         self.vertices.clear();
