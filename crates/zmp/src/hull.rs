@@ -173,7 +173,7 @@ pub(crate) fn convex_ccw<const N: usize>(
     }
     let first = points.first()?;
     let (mut lo, mut hi) = (*first, *first);
-    let mut start = 0;
+    let (mut start, mut lowest) = (0, *first);
     for (i, p) in points.iter().enumerate() {
         if !(p.x.is_finite() && p.y.is_finite()) {
             return None;
@@ -181,24 +181,25 @@ pub(crate) fn convex_ccw<const N: usize>(
         lo.y = if p.y < lo.y { p.y } else { lo.y };
         hi.y = if p.y > hi.y { p.y } else { hi.y };
         hi.x = if p.x > hi.x { p.x } else { hi.x };
-        if before(p, &points[start]) {
-            start = i;
+        if before(p, &lowest) {
+            (start, lowest) = (i, *p);
         }
     }
-    lo.x = points[start].x;
+    lo.x = lowest.x;
     // The chain's tolerance: x from the first to the last sorted point, y from its
     // extremes, in the same expression.
     let tol = tolerance((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y)).ok()?;
     // Counter-clockwise from the first sorted point.
-    let ccw = || {
-        let (head, tail) = points.split_at(start);
-        tail.iter().chain(head)
-    };
+    let (head, tail) = points.split_at_checked(start)?;
+    let ccw = || tail.iter().chain(head);
     // Left turns all round, and (x, y) rising from the first sorted point to the last
     // and falling back: a simple convex polygon turning once (left turns alone allow a
     // star that winds twice).
     let wrap = |i: usize| if i >= n { i - n } else { i };
-    let (mut a, mut b) = (points[wrap(start + n - 2)], points[wrap(start + n - 1)]);
+    let (mut a, mut b) = (
+        *points.get(wrap(start + n - 2))?,
+        *points.get(wrap(start + n - 1))?,
+    );
     let mut rising = true;
     for (k, c) in ccw().enumerate() {
         if orient(&a, &b, c) <= 2.0 * tol.area {
