@@ -82,8 +82,9 @@ impl Default for FrontEndSettings {
     }
 }
 
-/// What one pushed frame produced.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// What one pushed frame produced ([`Default`]: nothing, a buffer for
+/// [`MarkerFrontEnd::push_into`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FrameOutput {
     /// The sample of the frame `lag` frames ago, once available.
     pub sample: Option<Sample>,
@@ -178,12 +179,27 @@ impl MarkerFrontEnd {
         markers: &[[f64; 3]],
         plates: &[Option<PlateSample>; MAX_PLATES],
     ) -> FrameOutput {
-        let fm = self.map.read(markers);
         let mut out = FrameOutput {
             sample: None,
             events: EventBuffer::default(),
             step: None,
         };
+        self.push_into(t, markers, plates, &mut out);
+        out
+    }
+
+    /// [`MarkerFrontEnd::push`] into the caller's `out` (overwritten): a loop over a
+    /// recording reuses one, and the sample (~700 bytes) is not moved again on return.
+    pub fn push_into(
+        &mut self,
+        t: f64,
+        markers: &[[f64; 3]],
+        plates: &[Option<PlateSample>; MAX_PLATES],
+        out: &mut FrameOutput,
+    ) {
+        let fm = self.map.read(markers);
+        out.events = EventBuffer::default();
+        out.step = None;
         let in_order = t.is_finite() && t > self.last_t;
         let mut sample = self.build(t, &fm, plates);
         if in_order {
@@ -191,7 +207,7 @@ impl MarkerFrontEnd {
             if let Some(p) = fm.pelvis.as_ref() {
                 self.fit.push(t, pelvis_com(p));
             }
-            self.detect(t, &fm, &sample, plates, &mut out);
+            self.detect(t, &fm, &sample, plates, out);
             for i in 0..2 {
                 if let Some(f) = sample.feet.get_mut(i) {
                     f.contact = self.contact(i);
@@ -199,7 +215,6 @@ impl MarkerFrontEnd {
             }
         }
         self.enqueue(sample, &mut out.sample);
-        out
     }
 
     /// Drains the delay line at the end of a recording: one sample per call, `None` when
@@ -234,7 +249,7 @@ impl MarkerFrontEnd {
     }
 
     /// Appends `s` to the delay line and, once `lag` samples are held, moves the oldest
-    /// into `out`.
+    /// into `out` (else `out` is `None`).
     fn enqueue(&mut self, s: Sample, out: &mut Option<Sample>) {
         self.line_head = (self.line_head + 1) % DELAY_CAPACITY;
         if let Some(slot) = self.line.get_mut(self.line_head) {
@@ -243,6 +258,8 @@ impl MarkerFrontEnd {
         self.line_len += 1;
         if self.line_len > self.lag {
             self.pop_into(out);
+        } else {
+            *out = None;
         }
     }
 

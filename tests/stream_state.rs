@@ -71,3 +71,33 @@ fn resumed_assessors_continue_the_serial_run_exactly() {
         "expected the shipped recordings"
     );
 }
+
+/// `push_into` with one reused output equals `push` frame for frame (the sample, the
+/// events and the step), delay-line filling included (its `None`s overwrite the stale
+/// sample), on every recording.
+#[test]
+fn push_into_a_reused_output_equals_push() {
+    for path in &common::all_files() {
+        let t = common::load(path);
+        let map = MarkerMap::resolve(Preset::Any, t.labels.iter().map(String::as_str));
+        let mut a =
+            MarkerFrontEnd::new(FrontEndSettings::default(), map, t.rate).expect("front end");
+        let mut b = a.clone();
+        // A stale sample in the reused output, as a previous recording would leave.
+        let foot = poise::FootSample::from_cop(nalgebra::Vector3::zeros(), poise::Contact::On);
+        let mut out = poise::FrameOutput {
+            sample: Some(Sample::new(1.0, nalgebra::Vector3::zeros(), None, [foot; 2])),
+            ..poise::FrameOutput::default()
+        };
+        for (k, frame) in t.frames.iter().enumerate() {
+            let expected = a.push(t.times[k], frame, &t.plates[k]);
+            b.push_into(t.times[k], frame, &t.plates[k], &mut out);
+            assert_eq!(
+                format!("{out:?}"),
+                format!("{expected:?}"),
+                "{}: frame {k}",
+                t.name
+            );
+        }
+    }
+}

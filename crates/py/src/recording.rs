@@ -35,8 +35,8 @@ pub(crate) struct Frames<'a> {
 }
 
 impl Frames<'_> {
-    /// Feeds frame `f` to the front end.
-    fn push(&self, front: &mut MarkerFrontEnd, f: usize) -> FrameOutput {
+    /// Feeds frame `f` to the front end, its output into `out`.
+    fn push(&self, front: &mut MarkerFrontEnd, f: usize, out: &mut FrameOutput) {
         let markers = self
             .markers
             .get(f * self.count..(f + 1) * self.count)
@@ -53,7 +53,7 @@ impl Frames<'_> {
                 }
             }
         }
-        front.push(self.t0 + f as f64 / self.rate, markers, &ps)
+        front.push_into(self.t0 + f as f64 / self.rate, markers, &ps, out);
     }
 
     /// Every sample of the recording, in order, to `take` (the front end's delay line
@@ -62,17 +62,18 @@ impl Frames<'_> {
         &self,
         front: &mut MarkerFrontEnd,
         ev: &mut Events,
-        mut take: impl FnMut(Sample),
+        mut take: impl FnMut(&Sample),
     ) {
+        let mut o = FrameOutput::default();
         for f in 0..self.len {
-            let o = self.push(front, f);
+            self.push(front, f, &mut o);
             ev.take(&o);
-            if let Some(s) = o.sample {
+            if let Some(s) = &o.sample {
                 take(s);
             }
         }
         while let Some(s) = front.finish() {
-            take(s);
+            take(&s);
         }
     }
 }
@@ -111,9 +112,10 @@ pub(crate) fn assess(
                 next += 1;
             }
         };
+        let mut o = FrameOutput::default();
         for f in 0..frames.len {
             mark(&fe, count, f);
-            let o = frames.push(&mut fe, f);
+            frames.push(&mut fe, f, &mut o);
             ev.take(&o);
             count += usize::from(o.sample.is_some());
         }
@@ -150,7 +152,7 @@ fn serial(
     let mut fe = front.clone();
     let mut a = *proto;
     let mut cols = VerdictColumns::with_capacity(frames.len);
-    frames.run_front_end(&mut fe, &mut ev, |s| cols.push_noted(&a.assess(&s), None));
+    frames.run_front_end(&mut fe, &mut ev, |s| cols.push_noted(&a.assess(s), None));
     let n = cols.len();
     (cols, Seams::serial(n), ev)
 }
@@ -170,21 +172,23 @@ impl Resume {
     fn stream(&self, frames: &Frames<'_>, from: usize, to: usize, take: &mut dyn FnMut(&Sample)) {
         let mut fe = self.front.clone();
         let (mut i, mut f) = (self.index, self.frame);
+        let mut o = FrameOutput::default();
         while i < to {
-            let s = if f < frames.len {
-                f += 1;
-                match frames.push(&mut fe, f - 1).sample {
-                    Some(s) => s,
-                    None => continue,
-                }
+            let draining = f >= frames.len;
+            if draining {
+                o.sample = fe.finish();
             } else {
-                match fe.finish() {
-                    Some(s) => s,
-                    None => return,
+                frames.push(&mut fe, f, &mut o);
+                f += 1;
+            }
+            let Some(s) = &o.sample else {
+                if draining {
+                    return;
                 }
+                continue;
             };
             if i >= from {
-                take(&s);
+                take(s);
             }
             i += 1;
         }
