@@ -86,7 +86,12 @@ fn push_into_a_reused_output_equals_push() {
         // A stale sample in the reused output, as a previous recording would leave.
         let foot = poise::FootSample::from_cop(nalgebra::Vector3::zeros(), poise::Contact::On);
         let mut out = poise::FrameOutput {
-            sample: Some(Sample::new(1.0, nalgebra::Vector3::zeros(), None, [foot; 2])),
+            sample: Some(Sample::new(
+                1.0,
+                nalgebra::Vector3::zeros(),
+                None,
+                [foot; 2],
+            )),
             ..poise::FrameOutput::default()
         };
         for (k, frame) in t.frames.iter().enumerate() {
