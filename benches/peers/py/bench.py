@@ -8,7 +8,9 @@
 2. One real recording (gaitalytics' treadmill_events.c3d): poise.assess_markers on the
    whole trial vs gaitalytics' SpatialFeatures (its margin of stability per cycle).
 3. The same recording played back-to-back up to 10^6 frames: assess_markers end to end
-   (marker front end with events and filters, then the Assessor), 1 thread and all cores.
+   (marker front end with events and filters, then the Assessor), 1 thread and all cores
+   - issue #8's "vectorised assess of 10^6 samples <= 1 s" (printed as the target line);
+   the synthetic walk of 1. is its stress case (the SFPE asked on 60 % of samples).
 """
 from __future__ import annotations
 
@@ -168,6 +170,13 @@ def main() -> int:
     print(f"walking serial / parallel (wall): {tb / tpar:.2f}x on {cores} cores; parallel CPU / serial CPU"
           f" {CPU[parallel] / CPU[serial]:.3f}; on {cores} idle cores ~{CPU[parallel] / cores:.2f} s;"
           f" load average at end {os.getloadavg()[0]:.2f}")
+    # Issue #8's target: the vectorised assess of 10^6 samples of a recording (the one
+    # gaitalytics is run on), every core, <= 1 s. The synthetic walk, whose contacts are
+    # unknown and whose samples ask the SFPE 60 % of the time, is the stress case.
+    if long_rows:
+        name, k, b, _ = long_rows[-1]
+        print(f"target (#8): {name}: {b:.3f} s for {k} samples, <= 1 s: {'met' if b <= 1.0 else 'NOT met'};"
+              f" stress case {parallel}: {tpar:.3f} s")
     return 0
 
 
