@@ -8,6 +8,7 @@
 //! run's samples, and assesses them ([`crate::chunked`] makes the assessor's seams exact).
 //! So the verdicts are the serial run's, bit for bit, and no sample is stored either.
 
+use std::cell::Cell;
 use std::sync::OnceLock;
 
 use nalgebra::{Vector2, Vector3};
@@ -57,22 +58,27 @@ impl Frames<'_> {
     }
 
     /// Every sample of the recording, in order, to `take` (the front end's delay line
-    /// drained at the end); the events into `ev`.
+    /// drained at the end); the events into `ev`. `before(front, frame)` sees the front
+    /// end before each frame is pushed and before each drain (`frame` = the length).
     fn run_front_end(
         &self,
         front: &mut MarkerFrontEnd,
         ev: &mut Events,
+        mut before: impl FnMut(&MarkerFrontEnd, usize),
         mut take: impl FnMut(&Sample),
     ) {
         let mut o = FrameOutput::default();
         for f in 0..self.len {
+            before(front, f);
             self.push(front, f, &mut o);
             ev.take(&o);
             if let Some(s) = &o.sample {
                 take(s);
             }
         }
-        while let Some(s) = front.finish() {
+        loop {
+            before(front, self.len);
+            let Some(s) = front.finish() else { break };
             take(&s);
         }
     }
@@ -100,32 +106,21 @@ pub(crate) fn assess(
         .collect();
     let resumes = Resumes::new(starts);
     let mut ev = Events::default();
-    let mut count = 0usize;
+    let mut total = 0usize;
     let pass = || {
         // Every resume point is set when this returns or unwinds: no worker waits forever.
         let _close = Close(&resumes);
+        let count = Cell::new(0usize);
         let mut fe = front.clone();
         let mut next = 0usize;
-        let mut mark = |fe: &MarkerFrontEnd, produced: usize, frame: usize| {
-            while resumes.at.get(next) == Some(&produced) {
-                resumes.set(next, fe, produced, frame);
+        let mark = |fe: &MarkerFrontEnd, frame: usize| {
+            while resumes.at.get(next) == Some(&count.get()) {
+                resumes.set(next, fe, count.get(), frame);
                 next += 1;
             }
         };
-        let mut o = FrameOutput::default();
-        for f in 0..frames.len {
-            mark(&fe, count, f);
-            frames.push(&mut fe, f, &mut o);
-            ev.take(&o);
-            count += usize::from(o.sample.is_some());
-        }
-        loop {
-            mark(&fe, count, frames.len);
-            if fe.finish().is_none() {
-                break;
-            }
-            count += 1;
-        }
+        frames.run_front_end(&mut fe, &mut ev, mark, |_| count.set(count.get() + 1));
+        total = count.get();
     };
     let each = |from: usize, to: usize, take: &mut dyn FnMut(&Sample)| {
         if let Some(r) = resumes.before(from) {
@@ -133,7 +128,7 @@ pub(crate) fn assess(
         }
     };
     let (cols, seams) = chunked::run_after(proto, frames.len, each, plan, pass);
-    if count == frames.len {
+    if total == frames.len {
         (cols, seams, ev)
     } else {
         // The front end gives one sample per frame; should it not, assess what it gave
@@ -152,7 +147,14 @@ fn serial(
     let mut fe = front.clone();
     let mut a = *proto;
     let mut cols = VerdictColumns::with_capacity(frames.len);
-    frames.run_front_end(&mut fe, &mut ev, |s| cols.push_noted(&a.assess(s), None));
+    frames.run_front_end(
+        &mut fe,
+        &mut ev,
+        |_, _| {},
+        |s| {
+            cols.push_noted(&a.assess(s), None);
+        },
+    );
     let n = cols.len();
     (cols, Seams::serial(n), ev)
 }
