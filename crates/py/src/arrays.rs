@@ -152,18 +152,12 @@ pub(crate) fn cube(
     obj: &Bound<'_, PyAny>,
     k: usize,
 ) -> Result<(usize, usize, Vec<f64>)> {
-    let arr = as_f64(what, obj)?;
-    let shape = arr.shape().to_vec();
-    match shape.as_slice() {
-        [a, b, kk] if *kk == k => Ok((*a, *b, flat(&arr))),
-        _ => Err(Error::input(
-            what,
-            format!(
-                "expected shape (frames, count, {k}), got {}",
-                fmt_shape(&shape)
-            ),
-        )),
-    }
+    let (a, b, data) = cube_in(what, obj, k)?;
+    let data = match data {
+        Flat::Owned(v) => v,
+        Flat::Borrowed(_) => data.slice().to_vec(),
+    };
+    Ok((a, b, data))
 }
 
 /// Like [`cube`], without the copy: `(frames, count, k)` float64 in place (a copy only
