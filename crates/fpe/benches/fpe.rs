@@ -14,13 +14,7 @@ use poise_fpe::*;
 
 /// Seeded pushes: directions and speeds from a fixed LCG.
 fn scenarios(n: usize) -> Vec<PushScenario> {
-    let mut s: u64 = 0x5eed;
-    let mut next = || {
-        s = s
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = walk::uniform(0x5eed);
     (0..n)
         .map(|_| {
             let push = Push {

@@ -6,14 +6,11 @@ use std::time::Instant;
 
 use poise_fpe::*;
 
+#[path = "../benches/common/walk.rs"]
+mod walk;
+
 fn main() -> Result<(), FpeError> {
-    let mut s: u64 = 0x5eed;
-    let mut next = || {
-        s = s
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = walk::uniform(0x5eed);
     let settings = SfpeSettings::default();
     let n = 2000;
     let mut times = Vec::with_capacity(n);

@@ -8,6 +8,9 @@
 use nalgebra::Vector3;
 use poise_fpe::*;
 
+#[path = "../benches/common/walk.rs"]
+mod walk;
+
 fn main() {
     let arg = |i: usize, d: u64| {
         std::env::args()
@@ -15,17 +18,13 @@ fn main() {
             .and_then(|a| a.parse().ok())
             .unwrap_or(d)
     };
-    let (n, mut seed) = (arg(1, 200_000), arg(2, 0x1234));
+    let (n, seed) = (arg(1, 200_000), arg(2, 0x1234));
     let mut s = StepSettings::default();
     s.capture.max_step_length = 0.8 * 1.70;
     let adv =
         StepAdvisor::new(Body::anthropometric(70.0, 1.70).expect("body"), s).expect("advisor");
-    let mut next = |lo: f64, hi: f64| {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut unit = walk::uniform(seed);
+    let mut next = |lo: f64, hi: f64| lo + (hi - lo) * unit();
     let mut differ = 0;
     for _ in 0..n {
         let (dx, dy, z) = (next(-0.5, 0.5), next(-0.3, 0.3), next(0.6, 1.1));

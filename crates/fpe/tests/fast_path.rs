@@ -35,13 +35,7 @@ fn falling_states(n: usize) -> Vec<(SipFromCog, SfpeSettings)> {
     let adv = walk::advisor(70.0, 1.70);
     let mut s = adv.settings.sfpe;
     s.max_step_length = adv.settings.capture.max_step_length;
-    let mut seed: u64 = 0x5eed;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = walk::uniform(0x5eed);
     let mut out = Vec::new();
     while out.len() < n {
         let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.15 * next(), 1.5 * next());

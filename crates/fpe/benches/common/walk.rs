@@ -100,17 +100,22 @@ pub fn synthetic_as_the_facade_asks(n: usize, dt: f64) -> Vec<WalkInput> {
         .collect()
 }
 
-/// Seeded random CoM states about a pivot at the origin (70 kg, 1.70 m): offset ≤ 0.3 m
-/// in any direction at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction,
-/// |v_z| ≤ 0.1 m/s.
-pub fn random_states(n: usize) -> Vec<WalkInput> {
-    let mut seed: u64 = 0x5eed_f00d;
-    let mut next = || {
+/// A seeded uniform generator on [0, 1): a 64-bit LCG (Knuth's MMIX constants), the top
+/// 53 bits as the fraction. The same sequence for the same seed on every machine.
+pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
         seed = seed
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    }
+}
+
+/// Seeded random CoM states about a pivot at the origin (70 kg, 1.70 m): offset ≤ 0.3 m
+/// in any direction at 0.8–1.0 m height, velocity ≤ 1.5 m/s in any horizontal direction,
+/// |v_z| ≤ 0.1 m/s.
+pub fn random_states(n: usize) -> Vec<WalkInput> {
+    let mut next = uniform(0x5eed_f00d);
     (0..n)
         .map(|_| {
             let (a, b, off, v) = (next() * 6.3, next() * 6.3, 0.3 * next(), 1.5 * next());
