@@ -179,11 +179,7 @@ impl MarkerFrontEnd {
         markers: &[[f64; 3]],
         plates: &[Option<PlateSample>; MAX_PLATES],
     ) -> FrameOutput {
-        let mut out = FrameOutput {
-            sample: None,
-            events: EventBuffer::default(),
-            step: None,
-        };
+        let mut out = FrameOutput::default();
         self.push_into(t, markers, plates, &mut out);
         out
     }

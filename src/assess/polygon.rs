@@ -44,17 +44,16 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
             }
         }
     }
+    let pts = pts.get(..n).unwrap_or(&[]);
     // An error leaves no vertices: the margins stay NaN.
-    let _ = if let (1, [back_left, back_right, front_left, front_right]) =
-        (feet, pts.get(..n).unwrap_or(&[]))
-    {
+    let _ = if let (1, [back_left, back_right, front_left, front_right]) = (feet, pts) {
         // One foot's rectangle (no markers): counter-clockwise, its hull without the
         // sort. (A foot with markers is not tried: on the treadmill trial 72 % of them
         // are not convex — MT2 next to the toe — and the check would only add to the
         // general hull.)
         support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
     } else {
-        support.update_hull(pts.get(..n).unwrap_or(&[]))
+        support.update_hull(pts)
     };
 }
 
