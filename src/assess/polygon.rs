@@ -11,7 +11,7 @@
 //! moving it around in `Result`s and `Option`s cost more than building it).
 
 use nalgebra::Vector2;
-use poise_zmp::ConvexPolygon;
+use poise_zmp::{ConvexPolygon, Sole};
 
 use crate::sample::{FootSample, Sample};
 use crate::subject::Subject;
@@ -27,41 +27,27 @@ pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 /// module's docs), the polygon [`crate::Assessor`] measures `zmp_margin`, `cop_margin` and
 /// `capture_margin` to. Allocation-free; leaves no vertices when the points span no area.
 pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
-    let mut pts = [Vector2::zeros(); 10];
+    let mut soles = [Sole::Quad([Vector2::zeros(); 4]); 2];
     let mut n = 0;
-    let mut feet = 0;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
     for f in &s.feet {
-        let loaded = f.contact.loaded().unwrap_or(!any_known);
-        if loaded {
-            feet += 1;
-            let (points, count) = foot_points(f, subject);
-            for &p in points.iter().take(count) {
-                if let Some(slot) = pts.get_mut(n) {
-                    *slot = p;
-                    n += 1;
-                }
-            }
+        if f.contact.loaded().unwrap_or(!any_known)
+            && let Some(slot) = soles.get_mut(n)
+        {
+            *slot = sole(f, subject);
+            n += 1;
         }
     }
-    let pts = pts.get(..n).unwrap_or(&[]);
+    // Each sole's hull from its shape and the two joined by their bridges, without the
+    // general hull's sort and chain (the same vertices; poise-zmp's `soles` module).
     // An error leaves no vertices: the margins stay NaN.
-    let _ = if let (1, [back_left, back_right, front_left, front_right]) = (feet, pts) {
-        // One foot's rectangle (no markers): counter-clockwise, its hull without the
-        // sort. (A foot with markers is not tried: on the treadmill trial 72 % of them
-        // are not convex — MT2 next to the toe — and the check would only add to the
-        // general hull.)
-        support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
-    } else {
-        support.update_hull(pts)
-    };
+    let _ = support.update_hull_of_soles(soles.get(..n).unwrap_or(&[]));
 }
 
-/// The ground points of one foot and how many there are (5 with markers, 4 without), in
-/// the order heel to toe (nearly sorted along the walk: the general hull's insertion
-/// sort has little to move). The rectangle's corners are back left, back right, front
-/// left, front right.
-fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) {
+/// The ground points of one foot: with markers a fan — the heel widened across the
+/// foot axis (its back edge), then MT1, MT5 and the toe — without them the rectangle's
+/// corners counter-clockwise (back right, front right, front left, back left).
+fn sole(f: &FootSample, subject: &Subject) -> Sole {
     let cop = f.cop.xy();
     let toe = f.toe.map(|t| t.xy());
     let heel = f.heel.map(|h| h.xy());
@@ -80,7 +66,11 @@ fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) 
     match (heel, f.mt1, f.mt5, toe) {
         (Some(h), Some(m1), Some(m5), Some(t)) => {
             let hw = 0.6 * half_w;
-            ([h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t], 5)
+            Sole::Fan {
+                back_left: h + lateral * hw,
+                back_right: h - lateral * hw,
+                front: [m1.xy(), m5.xy(), t],
+            }
         }
         _ => {
             // The four corners only: the CoP lies inside (on the front edge when
@@ -88,16 +78,12 @@ fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) 
             // the same, in fewer steps (tests/support_polygon.rs).
             let back = cop - axis * subject.heel_to_cop;
             let front = cop + axis * subject.cop_to_toe;
-            (
-                [
-                    back + lateral * half_w,
-                    back - lateral * half_w,
-                    front + lateral * half_w,
-                    front - lateral * half_w,
-                    Vector2::zeros(), // not a point: the count is 4
-                ],
-                4,
-            )
+            Sole::Quad([
+                back - lateral * half_w,
+                front - lateral * half_w,
+                front + lateral * half_w,
+                back + lateral * half_w,
+            ])
         }
     }
 }

@@ -43,6 +43,13 @@ pub(crate) fn check(points: &[Vector2<f64>]) -> Result<Tolerance, ZmpError> {
     tolerance((hi - lo).norm_squared())
 }
 
+/// The tolerance of the bounding box `lo`–`hi` (m), the same expression as the chain's.
+/// Errors: `DegenerateGeometry` for an empty, zero or infinite box.
+pub(crate) fn tolerance_of_box(lo: Vector2<f64>, hi: Vector2<f64>) -> Result<Tolerance, ZmpError> {
+    let (dx, dy) = (hi.x - lo.x, hi.y - lo.y);
+    tolerance(dx * dx + dy * dy)
+}
+
 /// The tolerance for a squared extent `extent2` (m²). Errors: `DegenerateGeometry`
 /// for none.
 fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
