@@ -191,6 +191,11 @@ fn real_trials_give_the_general_hull() {
             diff
         );
         differing += diff;
+        if t.name.contains("treadmill") {
+            // The benchmark trial: every sample takes the short cut (a regression here
+            // is a silent slowdown, not a wrong polygon).
+            assert_eq!(direct, samples.len(), "{}", t.name);
+        }
     }
     assert_eq!(differing, 0);
 }

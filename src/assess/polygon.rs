@@ -8,7 +8,10 @@
 //! when no contact is known, both feet.
 //!
 //! The polygon is built in place in the caller's frame (it is a few hundred bytes:
-//! moving it around in `Result`s and `Option`s cost more than building it).
+//! moving it around in `Result`s and `Option`s cost more than building it), from the
+//! feet as soles (`poise_zmp::Sole`): each sole's hull from its shape, two joined by
+//! their bridges, the general hull only when a test is not clear (the same vertices,
+//! bit for bit: tests/support_polygon.rs on every real trial).
 
 use nalgebra::Vector2;
 use poise_zmp::{ConvexPolygon, Sole};
@@ -38,10 +41,15 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
             n += 1;
         }
     }
-    // Each sole's hull from its shape and the two joined by their bridges, without the
-    // general hull's sort and chain (the same vertices; poise-zmp's `soles` module).
     // An error leaves no vertices: the margins stay NaN.
-    let _ = support.update_hull_of_soles(soles.get(..n).unwrap_or(&[]));
+    let _ = match soles.get(..n).unwrap_or(&[]) {
+        // One foot's rectangle (no markers: the CLI's logs, robots): the outline path,
+        // counter-clockwise already.
+        [Sole::Quad(corners)] => support.update_hull_ccw(corners),
+        // Each sole's hull from its shape and two joined by their bridges, without the
+        // general hull's sort and chain (the same vertices; poise-zmp's `soles` module).
+        soles => support.update_hull_of_soles(soles),
+    };
 }
 
 /// The ground points of one foot: with markers a fan — the heel widened across the

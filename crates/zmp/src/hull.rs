@@ -63,10 +63,11 @@ fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
     }
 }
 
-/// `a` before `b` in (x, y) lexicographic order.
+/// `a` before `b` in (x, y) lexicographic order (both comparisons made, no branch:
+/// the same truth value as the short-circuit form).
 #[inline]
 pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
-    a.x < b.x || (a.x == b.x && a.y < b.y)
+    (a.x < b.x) | ((a.x == b.x) & (a.y < b.y))
 }
 
 /// Monotone chain (Andrew 1979) of at most [`SMALL`] points: pushes the hull vertices

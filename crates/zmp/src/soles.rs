@@ -109,13 +109,22 @@ impl Ring {
         self.p[i.min(9)]
     }
 
-    /// The ring of the first `m` slots of `p`, continued around.
+    /// An empty ring to write into.
     #[inline]
-    fn around(mut p: [Vector2<f64>; 10], m: usize) -> Self {
-        for j in 0..5 {
-            p[(m + j).min(9)] = p[j];
+    fn new() -> Self {
+        Self {
+            p: [Vector2::zeros(); 10],
+            m: 0,
         }
-        Self { p, m }
+    }
+
+    /// Makes the first `m` slots the ring, continued around.
+    #[inline]
+    fn close(&mut self, m: usize) {
+        for j in 0..5 {
+            self.p[(m + j).min(9)] = self.p[j];
+        }
+        self.m = m;
     }
 }
 
@@ -126,9 +135,10 @@ fn clear(o: f64, t2: f64) -> bool {
     crate::math::abs(o) > t2
 }
 
-/// The hull of a fan sole, counter-clockwise from `back_right`; `None` when a test is
-/// unclear or a front point is not clearly ahead of the back edge.
-fn fan(bl: Vector2<f64>, br: Vector2<f64>, f: [Vector2<f64>; 3], t2: f64) -> Option<Ring> {
+/// Makes `r` the hull of a fan sole, counter-clockwise from `back_right`; `false` when a
+/// test is unclear or a front point is not clearly ahead of the back edge.
+#[inline]
+fn fan(bl: Vector2<f64>, br: Vector2<f64>, f: [Vector2<f64>; 3], t2: f64, r: &mut Ring) -> bool {
     let [f0, f1, f2] = f;
     // Everything clearly ahead of the back edge bl → br (to its left).
     let mut ok =
@@ -157,64 +167,61 @@ fn fan(bl: Vector2<f64>, br: Vector2<f64>, f: [Vector2<f64>; 3], t2: f64) -> Opt
         orient(&q2, &q3, &bl),
     );
     ok &= clear(t123, t2) & clear(t12l, t2) & clear(t13l, t2) & clear(t23l, t2);
-    if !ok {
-        return None;
-    }
     let keep2 = (t123 > 0.0) & (t12l > 0.0);
     let keep3 = (t13l > 0.0) & (t23l > 0.0);
     // Written unconditionally, the count advanced by the decisions (no branch).
-    let mut p = [br, q1, q2, q3, bl, br, br, br, br, br];
+    r.p[0] = br;
+    r.p[1] = q1;
+    r.p[2] = q2;
     let mut k = 2 + usize::from(keep2);
-    p[k & 7] = q3;
+    r.p[k & 7] = q3;
     k += usize::from(keep3);
-    p[k & 7] = bl;
-    Some(Ring::around(p, k + 1))
+    r.p[k & 7] = bl;
+    r.close(k + 1);
+    ok
 }
 
-/// The hull of a quad sole (its corners); `None` unless all four turns are clearly left.
-fn quad(c: [Vector2<f64>; 4], t2: f64) -> Option<Ring> {
+/// Makes `r` the hull of a quad sole (its corners); `false` unless all four turns are
+/// clearly left.
+#[inline]
+fn quad(c: [Vector2<f64>; 4], t2: f64, r: &mut Ring) -> bool {
     let [c0, c1, c2, c3] = c;
-    let ok = (orient(&c3, &c0, &c1) > t2)
+    r.p = [c0, c1, c2, c3, c0, c1, c2, c3, c0, c1];
+    r.m = 4;
+    (orient(&c3, &c0, &c1) > t2)
         & (orient(&c0, &c1, &c2) > t2)
         & (orient(&c1, &c2, &c3) > t2)
-        & (orient(&c2, &c3, &c0) > t2);
-    ok.then_some(Ring {
-        p: [c0, c1, c2, c3, c0, c1, c2, c3, c0, c1],
-        m: 4,
-    })
+        & (orient(&c2, &c3, &c0) > t2)
 }
 
-fn ring(s: &Sole, t2: f64) -> Option<Ring> {
+/// Makes `r` the hull of sole `s`; `false` when the general hull must decide.
+#[inline]
+fn ring(s: &Sole, t2: f64, r: &mut Ring) -> bool {
     match *s {
         Sole::Fan {
             back_left,
             back_right,
             front,
-        } => fan(back_left, back_right, front, t2),
-        Sole::Quad(c) => quad(c, t2),
+        } => fan(back_left, back_right, front, t2, r),
+        Sole::Quad(c) => quad(c, t2, r),
     }
 }
 
 /// Bit i (i < m) set when edge i → i+1 of `a` has every vertex of `b` clearly to its
 /// left; `None` when one of the deciding tests (the smallest orientation per edge) is
-/// unclear. Fixed trip counts (5 edges, 6 vertices: some repeated around the rings),
-/// so the loops unroll and the ring sizes cost no branch.
+/// unclear. Fixed trip counts (5 edges, 5 vertices: repeated around the rings when a
+/// ring has fewer), so the loops unroll and the ring sizes cost no branch.
 fn hull_edges(a: &Ring, b: &Ring, t2: f64) -> Option<u32> {
-    let mut bx = [0.0; 6];
-    let mut by = [0.0; 6];
-    for (j, (x, y)) in bx.iter_mut().zip(&mut by).enumerate() {
-        let v = b.at(j);
-        (*x, *y) = (v.x, v.y);
-    }
+    let v = [b.at(0), b.at(1), b.at(2), b.at(3), b.at(4)];
     let mut bits = 0u32;
     let mut ok = true;
     for i in 0..5 {
         let (s, e) = (a.at(i), a.at(i + 1));
         let (ex, ey) = (e.x - s.x, e.y - s.y);
         let mut lowest = f64::INFINITY;
-        for (x, y) in bx.iter().zip(&by) {
-            // orient(s, e, b), as in `polygon::orient`.
-            let o = ex * (y - s.y) - ey * (x - s.x);
+        for p in &v {
+            // orient(s, e, p), as in `polygon::orient`.
+            let o = ex * (p.y - s.y) - ey * (p.x - s.x);
             lowest = if o < lowest { o } else { lowest };
         }
         ok &= clear(lowest, t2);
@@ -302,13 +309,23 @@ pub(crate) fn soles_hull<const N: usize>(
     let tol = tolerance(soles)?;
     let t2 = 2.0 * tol.area;
     let mut out = [Vector2::zeros(); 20];
-    let n = match soles {
+    // How many slots may hold a vertex (the scan for the lowest has a fixed length).
+    let (n, slots) = match soles {
         [one] => {
-            let r = ring(one, t2)?;
+            let mut r = Ring::new();
+            if !ring(one, t2, &mut r) {
+                return None;
+            }
             out.get_mut(..10)?.copy_from_slice(&r.p);
-            r.m
+            (r.m, 5)
         }
-        [a, b] => join(&ring(a, t2)?, &ring(b, t2)?, t2, &mut out)?,
+        [a, b] => {
+            let (mut ra, mut rb) = (Ring::new(), Ring::new());
+            if !(ring(a, t2, &mut ra) & ring(b, t2, &mut rb)) {
+                return None;
+            }
+            (join(&ra, &rb, t2, &mut out)?, 10)
+        }
         _ => return None,
     };
     if n > N {
@@ -318,7 +335,7 @@ pub(crate) fn soles_hull<const N: usize>(
     // then read from the cycle written twice.
     let mut start = 0;
     let mut lowest = out[0];
-    for (i, p) in out.iter().enumerate().take(10) {
+    for (i, p) in out.iter().enumerate().take(slots) {
         let lower = before(p, &lowest) & (i < n);
         start = if lower { i } else { start };
         lowest = if lower { *p } else { lowest };
