@@ -42,14 +42,10 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
         }
     }
     // An error leaves no vertices: the margins stay NaN.
-    let _ = match soles.get(..n).unwrap_or(&[]) {
-        // One foot's rectangle (no markers: the CLI's logs, robots): the outline path,
-        // counter-clockwise already.
-        [Sole::Quad(corners)] => support.update_hull_ccw(corners),
-        // Each sole's hull from its shape and two joined by their bridges, without the
-        // general hull's sort and chain (the same vertices; poise-zmp's `soles` module).
-        soles => support.update_hull_of_soles(soles),
-    };
+    // Each sole's hull from its shape and two joined by their bridges, without the
+    // general hull's sort and chain (the same vertices; poise-zmp's `soles` module);
+    // one foot's rectangle (no markers: the CLI's logs, robots) takes the outline path.
+    let _ = support.update_hull_of_soles(soles.get(..n).unwrap_or(&[]));
 }
 
 /// The ground points of one foot: with markers a fan — the heel widened across the

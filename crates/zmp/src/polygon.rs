@@ -161,6 +161,11 @@ impl<const N: usize> ConvexPolygon<N> {
     /// soles or three soles, takes the general hull. Errors: those of `update_hull`,
     /// and `BufferTooSmall` for more than [`MAX_SOLE_POINTS`] points (four soles).
     pub fn update_hull_of_soles(&mut self, soles: &[Sole]) -> Result<(), ZmpError> {
+        if let [Sole::Quad(corners)] = soles {
+            // One quad: the outline path (the same vertices and errors as the general
+            // hull, `update_hull_ccw`), the cheapest for a lone sole rectangle.
+            return self.update_hull_ccw(corners);
+        }
         if let Some(tol) = soles::soles_hull(soles, self) {
             return self.close_checked(tol);
         }

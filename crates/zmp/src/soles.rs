@@ -309,33 +309,32 @@ pub(crate) fn soles_hull<const N: usize>(
     let tol = tolerance(soles)?;
     let t2 = 2.0 * tol.area;
     let mut out = [Vector2::zeros(); 20];
-    // How many slots may hold a vertex (the scan for the lowest has a fixed length).
-    let (n, slots) = match soles {
+    let n = match soles {
         [one] => {
             let mut r = Ring::new();
             if !ring(one, t2, &mut r) {
                 return None;
             }
             out.get_mut(..10)?.copy_from_slice(&r.p);
-            (r.m, 5)
+            r.m
         }
         [a, b] => {
             let (mut ra, mut rb) = (Ring::new(), Ring::new());
             if !(ring(a, t2, &mut ra) & ring(b, t2, &mut rb)) {
                 return None;
             }
-            (join(&ra, &rb, t2, &mut out)?, 10)
+            join(&ra, &rb, t2, &mut out)?
         }
         _ => return None,
     };
     if n > N {
         return None;
     }
-    // Start at the lowest (x, y) vertex, as the chain does: found over fixed slots,
-    // then read from the cycle written twice.
+    // Start at the lowest (x, y) vertex, as the chain does: found over a fixed number
+    // of slots (no loop branch), then read from the cycle written twice.
     let mut start = 0;
     let mut lowest = out[0];
-    for (i, p) in out.iter().enumerate().take(slots) {
+    for (i, p) in out.iter().enumerate().take(10) {
         let lower = before(p, &lowest) & (i < n);
         start = if lower { i } else { start };
         lowest = if lower { *p } else { lowest };
