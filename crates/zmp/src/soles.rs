@@ -300,6 +300,20 @@ fn tolerance(soles: &[Sole]) -> Option<Tolerance> {
     hull::tolerance_of_box(lo, hi).ok()
 }
 
+/// The index of the lowest (x, y) of the first `n` points of `out`, scanned over a
+/// fixed `S` slots (unrolled: no loop branch).
+#[inline]
+fn lowest<const S: usize>(out: &[Vector2<f64>; 20], n: usize) -> usize {
+    let mut start = 0;
+    let mut low = out[0];
+    for (i, p) in out.iter().enumerate().take(S) {
+        let lower = before(p, &low) & (i < n);
+        start = if lower { i } else { start };
+        low = if lower { *p } else { low };
+    }
+    start
+}
+
 /// The hull of one or two soles, counter-clockwise from the lowest (x, y) vertex, into
 /// `poly`; `None` (nothing written) when the general hull must decide.
 pub(crate) fn soles_hull<const N: usize>(
@@ -309,39 +323,34 @@ pub(crate) fn soles_hull<const N: usize>(
     let tol = tolerance(soles)?;
     let t2 = 2.0 * tol.area;
     let mut out = [Vector2::zeros(); 20];
-    let n = match soles {
+    let (n, start) = match soles {
         [one] => {
             let mut r = Ring::new();
             if !ring(one, t2, &mut r) {
                 return None;
             }
             out.get_mut(..10)?.copy_from_slice(&r.p);
-            r.m
+            (r.m, lowest::<5>(&out, r.m))
         }
         [a, b] => {
             let (mut ra, mut rb) = (Ring::new(), Ring::new());
             if !(ring(a, t2, &mut ra) & ring(b, t2, &mut rb)) {
                 return None;
             }
-            join(&ra, &rb, t2, &mut out)?
+            let n = join(&ra, &rb, t2, &mut out)?;
+            // The cycle written twice (a lone ring already is, up to its slot 9).
+            for j in 0..10 {
+                out[(n + j).min(19)] = out[j];
+            }
+            (n, lowest::<10>(&out, n))
         }
         _ => return None,
     };
     if n > N {
         return None;
     }
-    // Start at the lowest (x, y) vertex, as the chain does: found over a fixed number
-    // of slots (no loop branch), then read from the cycle written twice.
-    let mut start = 0;
-    let mut lowest = out[0];
-    for (i, p) in out.iter().enumerate().take(10) {
-        let lower = before(p, &lowest) & (i < n);
-        start = if lower { i } else { start };
-        lowest = if lower { *p } else { lowest };
-    }
-    for j in 0..10 {
-        out[(n + j).min(19)] = out[j];
-    }
+    // Start at the lowest (x, y) vertex, as the chain does: read from the cycle written
+    // twice.
     poly.set_vertices(out.get(start..start + n)?).ok()?;
     Some(tol)
 }
