@@ -1,20 +1,14 @@
 //! Chunk compression for the MCAP writer: one pass over a whole chunk into a reused
 //! buffer. LZ4 is written as an LZ4 frame (the MCAP "lz4" compression) of independent
 //! blocks, without the optional content checksum: the chunk's own CRC-32 already guards
-//! the records, so hashing them a second time buys nothing.
+//! the records, so hashing them a second time buys nothing. The default level uses
+//! poise's record-aware encoder ([`super::lz4_delta`]); levels 1–12 liblz4 (64 KiB
+//! blocks: fast mode, then HC).
 
 use std::io;
 
+use super::lz4_delta::RecordLz4;
 use super::write::Compression;
-
-/// LZ4 acceleration of the default level. With 64 KiB blocks ([`LZ4_BLOCK_MAX`]) it
-/// compresses a verdict chunk (CDR verdicts and the 30 Hz scene) in ~60 % of the time of
-/// acceleration 1 with 4 MiB blocks, for ~2 % more bytes: `poise assess` of 10⁶
-/// generated CDR samples took 1.56–1.59 CPU s against 1.79–1.81 s (shared machine, 3
-/// runs each, same minute), writing 226.8 MB against 222.3 MB; acceleration 2: 1.61 s,
-/// 225.3 MB; 8: 1.59 s, 245.5 MB. The blocks are ordinary LZ4 blocks: every decoder
-/// reads them.
-pub(super) const LZ4_ACCELERATION: i32 = 4;
 
 /// Largest LZ4 frame block (block-size code 4), bytes. Below 64 KiB liblz4 indexes
 /// positions with 16 bits, so its hash table holds twice the entries in the same cache
@@ -30,7 +24,7 @@ const LZ4_BD: u8 = 0b0100_0000;
 
 /// xxHash32 of a short (< 16 bytes) input with seed 0 (xxHash spec, "XXH32 algorithm",
 /// steps 1, 4, 5 and 6), for the frame header checksum.
-const fn xxh32_short(input: &[u8]) -> u32 {
+pub(super) const fn xxh32_short(input: &[u8]) -> u32 {
     const P1: u32 = 0x9E37_79B1;
     const P2: u32 = 0x85EB_CA77;
     const P3: u32 = 0xC2B2_AE3D;
@@ -64,12 +58,14 @@ const LZ4_FRAME_HEADER: [u8; 7] = [
 
 enum Codec {
     None,
+    /// The default: poise's record-aware encoder ([`RecordLz4`]).
+    Records(RecordLz4),
     Lz4(Option<lz4::block::CompressionMode>),
     Zstd(Box<zstd::bulk::Compressor<'static>>),
 }
 
-/// Compresses whole chunks into a buffer it keeps.
-pub(super) struct ChunkCompressor {
+/// Compresses whole chunks into a buffer it keeps, as [`super::McapWriter`] does.
+pub struct ChunkCompressor {
     codec: Codec,
     out: Vec<u8>,
 }
@@ -83,18 +79,21 @@ impl std::fmt::Debug for ChunkCompressor {
 }
 
 impl ChunkCompressor {
-    /// `level`: 0 for the default (zstd's; for LZ4 the fast mode at acceleration
-    /// [`LZ4_ACCELERATION`]); zstd 1–22; LZ4 1–2 the fast mode at acceleration 1 (liblz4's
+    /// `level`: 0 for the default (zstd's; for LZ4 poise's record-aware encoder,
+    /// [`super::lz4_delta`]); zstd 1–22; LZ4 1–2 the fast mode at acceleration 1 (liblz4's
     /// default), 3–12 LZ4 HC.
-    pub(super) fn new(compression: Compression, level: u32) -> io::Result<Self> {
+    ///
+    /// # Errors
+    /// When the zstd compressor cannot be made.
+    pub fn new(compression: Compression, level: u32) -> io::Result<Self> {
         let level = i32::try_from(level).unwrap_or(i32::MAX);
         let codec = match compression {
             Compression::None => Codec::None,
-            Compression::Lz4 => Codec::Lz4(match level {
-                0 => Some(lz4::block::CompressionMode::FAST(LZ4_ACCELERATION)),
-                1 | 2 => None,
-                _ => Some(lz4::block::CompressionMode::HIGHCOMPRESSION(level)),
-            }),
+            Compression::Lz4 => match level {
+                0 => Codec::Records(RecordLz4::default()),
+                1 | 2 => Codec::Lz4(None),
+                _ => Codec::Lz4(Some(lz4::block::CompressionMode::HIGHCOMPRESSION(level))),
+            },
             Compression::Zstd => Codec::Zstd(Box::new(zstd::bulk::Compressor::new(level)?)),
         };
         Ok(Self {
@@ -104,18 +103,26 @@ impl ChunkCompressor {
     }
 
     /// The MCAP compression name of the chunks written.
-    pub(super) fn name(&self) -> &'static str {
+    #[must_use]
+    pub fn name(&self) -> &'static str {
         match self.codec {
             Codec::None => "",
-            Codec::Lz4(_) => "lz4",
+            Codec::Lz4(_) | Codec::Records(_) => "lz4",
             Codec::Zstd(_) => "zstd",
         }
     }
 
     /// The chunk's stored bytes: `records` compressed (or `records` themselves).
-    pub(super) fn compress<'a>(&'a mut self, records: &'a [u8]) -> io::Result<&'a [u8]> {
+    ///
+    /// # Errors
+    /// When liblz4 or zstd fails.
+    pub fn compress<'a>(&'a mut self, records: &'a [u8]) -> io::Result<&'a [u8]> {
         match &mut self.codec {
             Codec::None => Ok(records),
+            Codec::Records(enc) => {
+                let n = enc.frame(records, &mut self.out);
+                Ok(self.out.get(..n).unwrap_or_default())
+            }
             Codec::Lz4(mode) => {
                 let n = lz4_frame(records, *mode, &mut self.out)?;
                 Ok(self.out.get(..n).unwrap_or_default())

@@ -1,0 +1,421 @@
+//! A record-aware LZ4 encoder for MCAP chunks: standard LZ4 frames whose matches come
+//! from the previous record of the same channel instead of a hash search.
+//!
+//! **Format.** An LZ4 frame (magic, FLG = version 01 + independent blocks, BD = 4 MiB
+//! maximum block size, header checksum), the chunk's records cut into blocks of at most
+//! 4 MiB (a default 1 MiB chunk is one block), each block either LZ4 sequences
+//! ([`super::lz4_seq`]) or, when that would not be smaller, stored raw (size field's
+//! high bit), then the end mark. No block or content checksums: the chunk's CRC-32
+//! guards the records. This is the MCAP "lz4" compression; liblz4 (`lz4::Decoder`),
+//! python-lz4 (Python `mcap`) and poise's reader decode it.
+//!
+//! **Match rule.** The chunk is walked record by record (opcode, `u64` length, body).
+//! For a message record the candidate is the latest earlier record in the block of the
+//! same channel and the same length, within 65 535 bytes: consecutive messages of a
+//! channel are nearly identical byte for byte at the same offsets (CDR verdicts: ~10
+//! agreeing stretches per record, 60 % of its bytes). Then the record's 8-byte words
+//! are compared with the candidate's, 64 at a time into a bit mask without branches;
+//! each run of equal words is one match at that distance, widened bytewise at both ends
+//! through the XOR of the neighbouring words (and run on word by word past the batch,
+//! into the next records, while they agree). Runs under [`MIN_RUN`] bytes stay
+//! literals. Records without a same-length candidate (the JSON scene, whose numbers
+//! change width; a channel's first message; schemas and channels) take liblz4's own
+//! method instead: a 4-byte hash table of earlier positions of such records (so mostly
+//! the channel's previous record), matches of at least 4 bytes, misses stepping faster
+//! the longer they run.
+//!
+//! **Why the output is correct.** Every match is emitted only over bytes compared equal
+//! at its distance, with `1 ≤ d ≤ 65 535` and its source inside the same block, so each
+//! sequence copies exactly the bytes it replaces (LZ4 block format); match starts and
+//! ends obey the end-of-block rules ([`super::lz4_seq::match_start`],
+//! [`super::lz4_seq::match_end`]). Out-of-range reads compare as different (never as a
+//! match), and the output is written through [`Sink`], which drops what does not fit
+//! and then has the block stored raw; so a wrong record length can only cost ratio,
+//! never correctness. `lz4_tests.rs` decodes random record streams with liblz4 (frame
+//! and per block) and with a strict decoder that checks the end rules.
+//!
+//! **Trade, measured** (the chunks `poise assess` writes for 2·10⁴ generated CDR
+//! samples: CDR verdicts and the 30 Hz JSON scene; `cargo bench -p poise-cli --bench
+//! chunk_lz4`; callgrind of `poise assess` on the same log): 4.33 MB against liblz4
+//! acceleration 4's 4.20 MB (+3 %, 42 % of the records), in 0.8–0.9× its time on a
+//! loaded machine. Fewer mispredicted branches (0.65 M against 0.90 M) but more
+//! instructions (77 M against 60 M): the verdicts' masks are cheap, the scene's hash
+//! search is liblz4's method without its tuning, and bounds checks cost ~20 %.
+
+use super::lz4_seq::{self, MAX_OFFSET, MIN_MATCH, Sink};
+use super::records::op;
+
+/// Largest block, bytes (LZ4 frame BD code 7).
+pub(super) const BLOCK_MAX: usize = 4 << 20;
+
+/// Candidates remembered per channel: the latest records of distinct lengths.
+const WAYS: usize = 4;
+
+/// Shortest match the word path emits, bytes: shorter agreeing stretches stay literals
+/// (a sequence costs ~3 bytes and a branchy emit).
+const MIN_RUN: usize = 8;
+
+/// Bits of the hash table's index (4 Ki entries, 16 KiB: stays in L1).
+const HASH_BITS: u32 = 12;
+
+/// One remembered record: its start in the chunk + 1 (0: none) and its length field.
+#[derive(Clone, Copy, Debug, Default)]
+struct Recent {
+    at: usize,
+    len: u64,
+}
+
+/// A channel's latest records of distinct lengths (round robin).
+#[derive(Clone, Copy, Debug, Default)]
+struct Channel {
+    ways: [Recent; WAYS],
+    next: usize,
+}
+
+impl Channel {
+    /// The candidate for a record of `len`: (start, same length?).
+    fn candidate(&self, len: u64) -> Option<(usize, bool)> {
+        if let Some(r) = self.ways.iter().find(|r| r.at != 0 && r.len == len) {
+            return Some((r.at - 1, true));
+        }
+        let latest = self.ways.get((self.next + WAYS - 1) % WAYS)?;
+        (latest.at != 0).then(|| (latest.at - 1, false))
+    }
+
+    fn remember(&mut self, at: usize, len: u64) {
+        let slot = match self.ways.iter().position(|r| r.at != 0 && r.len == len) {
+            Some(k) => k,
+            None => {
+                let k = self.next;
+                self.next = (k + 1) % WAYS;
+                k
+            }
+        };
+        if let Some(r) = self.ways.get_mut(slot) {
+            *r = Recent { at: at + 1, len };
+        }
+    }
+}
+
+/// The encoder: per-channel candidates, reused from chunk to chunk.
+#[derive(Debug, Default)]
+pub(super) struct RecordLz4 {
+    channels: Vec<Channel>,
+    /// Hash of 4 bytes → their latest position + 1 in the block (0: none), for the
+    /// records without a same-length candidate.
+    table: Vec<u32>,
+}
+
+impl RecordLz4 {
+    /// Writes `records` (a chunk's records) as an LZ4 frame at the start of `out`
+    /// (grown as needed, never shrunk: its length is capacity, not content); returns the
+    /// frame's length.
+    pub(super) fn frame(&mut self, records: &[u8], out: &mut Vec<u8>) -> usize {
+        self.frame_with(records, out, BLOCK_MAX)
+    }
+
+    /// [`RecordLz4::frame`] with blocks of `block_max` bytes (1 to [`BLOCK_MAX`]; tests
+    /// use small ones to cross many block boundaries).
+    pub(super) fn frame_with(
+        &mut self,
+        records: &[u8],
+        out: &mut Vec<u8>,
+        block_max: usize,
+    ) -> usize {
+        let block_max = block_max.clamp(1, BLOCK_MAX);
+        let blocks = records.len().div_ceil(block_max);
+        let bound = lz4_seq::bound(block_max.min(records.len()));
+        let need = FRAME_HEADER.len() + blocks * (4 + bound) + 4;
+        if out.len() < need {
+            out.resize(need, 0);
+        }
+        self.table.resize(1 << HASH_BITS, 0);
+        self.channels
+            .iter_mut()
+            .for_each(|c| *c = Channel::default());
+        let mut at = 0;
+        put(out, &mut at, &FRAME_HEADER);
+        let mut next = 0; // start of the next record, in `records`
+        let mut start = 0;
+        while start < records.len() {
+            let end = (start + block_max).min(records.len());
+            let block = records.get(start..end).unwrap_or_default();
+            self.table.iter_mut().for_each(|t| *t = 0);
+            let body = at + 4;
+            let mut enc = Block {
+                src: block,
+                anchor: 0,
+                sink: Sink::new(out.get_mut(body..).unwrap_or_default()),
+                table: &mut self.table,
+            };
+            while next < end {
+                let (stop, d, same) = record(&mut self.channels, records, next, start);
+                enc.segment(next - start, stop.min(end) - start, d, same);
+                next = stop;
+            }
+            let (n, full) = enc.finish();
+            if !full && n < block.len() {
+                put(out, &mut at, &(n as u32).to_le_bytes());
+                at += n;
+            } else {
+                // Incompressible: stored as is, flagged by the size's high bit.
+                put(out, &mut at, &(block.len() as u32 | 1 << 31).to_le_bytes());
+                put(out, &mut at, block);
+            }
+            start = end;
+        }
+        put(out, &mut at, &0u32.to_le_bytes()); // end mark
+        at
+    }
+}
+
+/// Copies `bytes` to `out[*at..]` (sized by the caller) and advances `at`.
+fn put(out: &mut [u8], at: &mut usize, bytes: &[u8]) {
+    if let Some(slot) = out.get_mut(*at..*at + bytes.len()) {
+        slot.copy_from_slice(bytes);
+    }
+    *at += bytes.len();
+}
+
+/// The record at `at`: its end (clamped to the chunk), the distance of its candidate
+/// (0: none) and whether that candidate has the same length. The candidate lies in the
+/// block starting at `block` and within [`MAX_OFFSET`].
+fn record(
+    channels: &mut Vec<Channel>,
+    records: &[u8],
+    at: usize,
+    block: usize,
+) -> (usize, usize, bool) {
+    let head = records.get(at..).and_then(<[u8]>::first_chunk::<11>);
+    let Some(head) = head else {
+        return (records.len(), 0, false);
+    };
+    let [opcode, l0, l1, l2, l3, l4, l5, l6, l7, c0, c1] = *head;
+    let len = u64::from_le_bytes([l0, l1, l2, l3, l4, l5, l6, l7]);
+    let stop = usize::try_from(len)
+        .ok()
+        .and_then(|l| (at + 9).checked_add(l))
+        .filter(|&s| s <= records.len());
+    let Some(stop) = stop else {
+        return (records.len(), 0, false);
+    };
+    if opcode != op::MESSAGE || len < 2 {
+        return (stop, 0, false);
+    }
+    let channel = usize::from(u16::from_le_bytes([c0, c1]));
+    if channels.len() <= channel {
+        channels.resize(channel + 1, Channel::default());
+    }
+    let Some(state) = channels.get_mut(channel) else {
+        return (stop, 0, false);
+    };
+    let (d, same) = match state.candidate(len) {
+        Some((from, same)) if from >= block && at - from <= MAX_OFFSET => (at - from, same),
+        _ => (0, false),
+    };
+    state.remember(at, len);
+    (stop, d, same)
+}
+
+/// xxHash32 of the frame descriptor: `super::compress::xxh32_short`.
+const FRAME_HEADER: [u8; 7] = {
+    const FLG: u8 = 0b0110_0000; // version 01, independent blocks, no checksums
+    const BD: u8 = 0b0111_0000; // block maximum size 4 MiB (code 7)
+    [
+        0x04,
+        0x22,
+        0x4D,
+        0x18,
+        FLG,
+        BD,
+        (super::compress::xxh32_short(&[FLG, BD]) >> 8) as u8,
+    ]
+};
+
+/// The XOR of the 8-byte words at `a` and `b` of `src` (little-endian: byte `k` of the
+/// word is bits `8k..8k+8`); all ones when either is out of range, so that an
+/// out-of-range read never looks like a match.
+#[inline(always)]
+fn diff(src: &[u8], a: usize, b: usize) -> u64 {
+    let word = |i: usize| {
+        src.get(i..)
+            .and_then(<[u8]>::first_chunk::<8>)
+            .map(|w| u64::from_le_bytes(*w))
+    };
+    match (word(a), word(b)) {
+        (Some(x), Some(y)) => x ^ y,
+        _ => u64::MAX,
+    }
+}
+
+/// Whether bytes `a` and `b` of `src` exist and are equal.
+#[inline(always)]
+fn same(src: &[u8], a: usize, b: usize) -> bool {
+    matches!((src.get(a), src.get(b)), (Some(x), Some(y)) if x == y)
+}
+
+/// One block being encoded: its bytes and the start of the pending literals.
+struct Block<'a> {
+    src: &'a [u8],
+    anchor: usize,
+    sink: Sink<'a>,
+    table: &'a mut [u32],
+}
+
+impl Block<'_> {
+    /// Encodes positions `s..e` of the block (one record, or its part in this block):
+    /// matching at distance `d` word by word when `same` (a same-length candidate),
+    /// else through the hash table.
+    fn segment(&mut self, s: usize, e: usize, d: usize, same: bool) {
+        if same && (1..=MAX_OFFSET).contains(&d) {
+            self.words(s, e, d);
+        } else {
+            self.hashed(s, e);
+        }
+    }
+
+    /// LZ4's own search, over the records without a same-length candidate (the JSON
+    /// scene, whose numbers change width; a channel's first message): each position's
+    /// 4 bytes are hashed, the table gives the latest earlier position with that hash
+    /// (from these records only, so mostly the channel's previous record), and a match
+    /// is taken when its 4 bytes agree. Misses step faster the longer they run
+    /// (liblz4's acceleration).
+    fn hashed(&mut self, s: usize, e: usize) {
+        let src = self.src;
+        let stop = e.min(lz4_seq::match_start(src.len()));
+        let mut i = s.max(self.anchor);
+        let mut misses = 0usize;
+        while i < stop {
+            let Some(w) = src.get(i..).and_then(<[u8]>::first_chunk::<4>) else {
+                return;
+            };
+            let h =
+                (u32::from_le_bytes(*w).wrapping_mul(2_654_435_761) >> (32 - HASH_BITS)) as usize;
+            let Some(slot) = self.table.get_mut(h) else {
+                return;
+            };
+            let cand = *slot as usize;
+            *slot = (i + 1) as u32; // i < BLOCK_MAX
+            if cand != 0 && cand <= i && i + 1 - cand <= MAX_OFFSET {
+                let d = i + 1 - cand;
+                let x = diff(src, i, i - d);
+                if x as u32 == 0 {
+                    i = self.matched(i, d, x);
+                    misses = 0;
+                    continue;
+                }
+            }
+            misses += 1;
+            i += 1 + (misses >> 4);
+        }
+    }
+
+    /// The same-length case of [`Block::segment`]: the record's 8-byte words (from its
+    /// start) against those `d` back, 64 at a time into a bit mask without branches;
+    /// each run of equal words is one match, widened bytewise at both ends (the
+    /// differing words' agreeing top or bottom bytes, through their XOR) and run on
+    /// past the batch when it reaches its end.
+    fn words(&mut self, s: usize, e: usize, d: usize) {
+        let src = self.src;
+        let n = src.len();
+        let (starts, ends) = (lz4_seq::match_start(n), lz4_seq::match_end(n));
+        let hi = e.min(ends);
+        let mut p = s.max(d);
+        loop {
+            p = p.max(self.anchor);
+            let cnt = (hi.saturating_sub(p) / 8).min(64);
+            if cnt == 0 {
+                return;
+            }
+            let (Some(a), Some(b)) = (src.get(p..p + 8 * cnt), src.get(p - d..p - d + 8 * cnt))
+            else {
+                return;
+            };
+            let mut m = 0u64;
+            for (k, (x, y)) in a
+                .as_chunks::<8>()
+                .0
+                .iter()
+                .zip(b.as_chunks::<8>().0)
+                .enumerate()
+            {
+                m |= u64::from(x == y) << k;
+            }
+            while m != 0 {
+                let k0 = m.trailing_zeros() as usize;
+                let k1 = k0 + (!(m >> k0)).trailing_zeros() as usize;
+                m = if k1 >= 64 { 0 } else { m & (u64::MAX << k1) };
+                let first = p + 8 * k0;
+                let back = (diff(src, first.wrapping_sub(8), first.wrapping_sub(8 + d))
+                    .leading_zeros()
+                    / 8) as usize;
+                let from = first - back.min(first - self.anchor);
+                let mut to = p + 8 * k1;
+                if k1 == cnt {
+                    // The run reached the batch's end: on word by word.
+                    loop {
+                        let y = diff(src, to, to - d);
+                        if y != 0 || to + 8 > ends {
+                            to += (y.trailing_zeros() / 8) as usize;
+                            break;
+                        }
+                        to += 8;
+                    }
+                } else {
+                    to += (diff(src, to, to - d).trailing_zeros() / 8) as usize;
+                }
+                let to = to.min(ends);
+                if from >= starts || to < from + MIN_RUN {
+                    continue;
+                }
+                self.sink.sequence(src, self.anchor, from, d, to - from);
+                self.anchor = to;
+            }
+            p += 8 * cnt;
+        }
+    }
+
+    /// Emits the match found at `i` (its first 4 bytes agree at distance `d`; `x` is the
+    /// word difference there) with the literals before it; returns where it ends.
+    #[inline(always)]
+    fn matched(&mut self, i: usize, d: usize, x: u64) -> usize {
+        let src = self.src;
+        let limit = lz4_seq::match_end(src.len());
+        let mut from = i;
+        while from > self.anchor && from > d && same(src, from - 1, from - 1 - d) {
+            from -= 1;
+        }
+        let mut to = i + (x.trailing_zeros() / 8) as usize;
+        if x == 0 {
+            loop {
+                if to + 8 > limit {
+                    while to < limit && same(src, to, to - d) {
+                        to += 1;
+                    }
+                    break;
+                }
+                let y = diff(src, to, to - d);
+                if y != 0 {
+                    to += (y.trailing_zeros() / 8) as usize;
+                    break;
+                }
+                to += 8;
+            }
+        }
+        let to = to.min(limit);
+        if to < from + MIN_MATCH {
+            // Only near the block's end, where `limit` cut the match.
+            return i + 1;
+        }
+        self.sink.sequence(src, self.anchor, from, d, to - from);
+        self.anchor = to;
+        to
+    }
+
+    /// Closes the block with its pending literals: (bytes written, whether they did
+    /// not fit).
+    fn finish(mut self) -> (usize, bool) {
+        self.sink.last_literals(self.src, self.anchor);
+        (self.sink.len(), self.sink.full)
+    }
+}
