@@ -45,7 +45,12 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     // Each sole's hull from its shape and two joined by their bridges, without the
     // general hull's sort and chain (the same vertices; poise-zmp's `soles` module);
     // one foot's rectangle (no markers: the CLI's logs, robots) takes the outline path.
-    let _ = support.update_hull_of_soles(soles.get(..n).unwrap_or(&[]));
+    let _ = match soles.get(..n).unwrap_or(&[]) {
+        // Called here rather than through `update_hull_of_soles` (which does the same):
+        // the lone rectangle's path stays as it was, and the marker path inlines better.
+        [Sole::Quad(corners)] => support.update_hull_ccw(corners),
+        soles => support.update_hull_of_soles(soles),
+    };
 }
 
 /// The ground points of one foot: with markers a fan — the heel widened across the

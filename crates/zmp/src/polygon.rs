@@ -145,6 +145,9 @@ impl<const N: usize> ConvexPolygon<N> {
     /// [`ConvexPolygon::update_hull`], without its sort and chain when every turn of
     /// the outline is clearly convex (more than twice the collinearity tolerance) —
     /// anything else, e.g. a marker inside the outline, takes the general hull.
+    // Not inlined: its outline check is large, and inlined into a caller that also
+    // builds soles it crowded the soles' path (treadmill assess +22 instructions).
+    #[inline(never)]
     pub fn update_hull_ccw(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         match hull::convex_ccw(points, self) {
             Some(tol) => self.close_checked(tol),
@@ -160,6 +163,7 @@ impl<const N: usize> ConvexPolygon<N> {
     /// docs); any other input, e.g. a front point behind the back edge, overlapping
     /// soles or three soles, takes the general hull. Errors: those of `update_hull`,
     /// and `BufferTooSmall` for more than [`MAX_SOLE_POINTS`] points (four soles).
+    #[inline]
     pub fn update_hull_of_soles(&mut self, soles: &[Sole]) -> Result<(), ZmpError> {
         if let [Sole::Quad(corners)] = soles {
             // One quad: the outline path (the same vertices and errors as the general
