@@ -1,9 +1,9 @@
 //! The support polygon of feet without markers: the rectangle's four corners give the
 //! same hull, vertex for vertex, as the corners with the CoP (which lies inside, or on
 //! the front edge when `cop_to_toe` = 0), whatever the contacts and the foot geometry,
-//! next to a foot with markers or not. And on every real trial: the polygon the
-//! assessor builds (each sole's hull from its shape, joined by bridges) against the
-//! general hull of the same points, bit for bit.
+//! next to a foot with markers or not. And on every real trial: the soles' hull
+//! (`update_hull_of_soles`: each sole's hull from its shape, joined by bridges) and the
+//! assessor's polygon against the general hull of the same points, bit for bit.
 #![allow(missing_docs)]
 
 mod common;
@@ -175,10 +175,15 @@ fn real_trials_give_the_general_hull() {
                 .collect();
             let mut want = SupportPolygon::default();
             let w = want.update_hull(&pts).ok().map(|()| bits(want.vertices()));
+            // The soles' hull, and the assessor's polygon (the general hull of the same
+            // points), against the general hull.
             let mut got = SupportPolygon::default();
-            support_polygon(&mut got, s, &subject);
-            // An error leaves no vertices.
-            let g = (!got.vertices().is_empty()).then(|| bits(got.vertices()));
+            let r = got.update_hull_of_soles(&soles);
+            let g = r.ok().map(|()| bits(got.vertices()));
+            let mut facade = SupportPolygon::default();
+            support_polygon(&mut facade, s, &subject);
+            let f = (!facade.vertices().is_empty()).then(|| bits(facade.vertices()));
+            diff += usize::from(f != w);
             diff += usize::from(g != w);
         }
         println!(

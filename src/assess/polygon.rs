@@ -8,13 +8,10 @@
 //! when no contact is known, both feet.
 //!
 //! The polygon is built in place in the caller's frame (it is a few hundred bytes:
-//! moving it around in `Result`s and `Option`s cost more than building it), from the
-//! feet as soles (`poise_zmp::Sole`): each sole's hull from its shape, two joined by
-//! their bridges, the general hull only when a test is not clear (the same vertices,
-//! bit for bit: tests/support_polygon.rs on every real trial).
+//! moving it around in `Result`s and `Option`s cost more than building it).
 
 use nalgebra::Vector2;
-use poise_zmp::{ConvexPolygon, Sole};
+use poise_zmp::ConvexPolygon;
 
 use crate::sample::{FootSample, Sample};
 use crate::subject::Subject;
@@ -30,33 +27,41 @@ pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 /// module's docs), the polygon [`crate::Assessor`] measures `zmp_margin`, `cop_margin` and
 /// `capture_margin` to. Allocation-free; leaves no vertices when the points span no area.
 pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
-    let mut soles = [Sole::Quad([Vector2::zeros(); 4]); 2];
+    let mut pts = [Vector2::zeros(); 10];
     let mut n = 0;
+    let mut feet = 0;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
     for f in &s.feet {
-        if f.contact.loaded().unwrap_or(!any_known)
-            && let Some(slot) = soles.get_mut(n)
-        {
-            *slot = sole(f, subject);
-            n += 1;
+        let loaded = f.contact.loaded().unwrap_or(!any_known);
+        if loaded {
+            feet += 1;
+            let (points, count) = foot_points(f, subject);
+            for &p in points.iter().take(count) {
+                if let Some(slot) = pts.get_mut(n) {
+                    *slot = p;
+                    n += 1;
+                }
+            }
         }
     }
+    let pts = pts.get(..n).unwrap_or(&[]);
     // An error leaves no vertices: the margins stay NaN.
-    // Each sole's hull from its shape and two joined by their bridges, without the
-    // general hull's sort and chain (the same vertices; poise-zmp's `soles` module);
-    // one foot's rectangle (no markers: the CLI's logs, robots) takes the outline path.
-    let _ = match soles.get(..n).unwrap_or(&[]) {
-        // Called here rather than through `update_hull_of_soles` (which does the same):
-        // the lone rectangle's path stays as it was, and the marker path inlines better.
-        [Sole::Quad(corners)] => support.update_hull_ccw(corners),
-        soles => support.update_hull_of_soles(soles),
+    let _ = if let (1, [back_left, back_right, front_left, front_right]) = (feet, pts) {
+        // One foot's rectangle (no markers): counter-clockwise, its hull without the
+        // sort. (A foot with markers is not tried: on the treadmill trial 72 % of them
+        // are not convex — MT2 next to the toe — and the check would only add to the
+        // general hull.)
+        support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
+    } else {
+        support.update_hull(pts)
     };
 }
 
-/// The ground points of one foot: with markers a fan — the heel widened across the
-/// foot axis (its back edge), then MT1, MT5 and the toe — without them the rectangle's
-/// corners counter-clockwise (back right, front right, front left, back left).
-fn sole(f: &FootSample, subject: &Subject) -> Sole {
+/// The ground points of one foot and how many there are (5 with markers, 4 without), in
+/// the order heel to toe (nearly sorted along the walk: the general hull's insertion
+/// sort has little to move). The rectangle's corners are back left, back right, front
+/// left, front right.
+fn foot_points(f: &FootSample, subject: &Subject) -> ([Vector2<f64>; 5], usize) {
     let cop = f.cop.xy();
     let toe = f.toe.map(|t| t.xy());
     let heel = f.heel.map(|h| h.xy());
@@ -75,11 +80,7 @@ fn sole(f: &FootSample, subject: &Subject) -> Sole {
     match (heel, f.mt1, f.mt5, toe) {
         (Some(h), Some(m1), Some(m5), Some(t)) => {
             let hw = 0.6 * half_w;
-            Sole::Fan {
-                back_left: h + lateral * hw,
-                back_right: h - lateral * hw,
-                front: [m1.xy(), m5.xy(), t],
-            }
+            ([h + lateral * hw, h - lateral * hw, m1.xy(), m5.xy(), t], 5)
         }
         _ => {
             // The four corners only: the CoP lies inside (on the front edge when
@@ -87,12 +88,16 @@ fn sole(f: &FootSample, subject: &Subject) -> Sole {
             // the same, in fewer steps (tests/support_polygon.rs).
             let back = cop - axis * subject.heel_to_cop;
             let front = cop + axis * subject.cop_to_toe;
-            Sole::Quad([
-                back - lateral * half_w,
-                front - lateral * half_w,
-                front + lateral * half_w,
-                back + lateral * half_w,
-            ])
+            (
+                [
+                    back + lateral * half_w,
+                    back - lateral * half_w,
+                    front + lateral * half_w,
+                    front - lateral * half_w,
+                    Vector2::zeros(), // not a point: the count is 4
+                ],
+                4,
+            )
         }
     }
 }

@@ -145,9 +145,6 @@ impl<const N: usize> ConvexPolygon<N> {
     /// [`ConvexPolygon::update_hull`], without its sort and chain when every turn of
     /// the outline is clearly convex (more than twice the collinearity tolerance) —
     /// anything else, e.g. a marker inside the outline, takes the general hull.
-    // Not inlined: its outline check is large, and inlined into a caller that also
-    // builds soles it crowded the soles' path (treadmill assess +22 instructions).
-    #[inline(never)]
     pub fn update_hull_ccw(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         match hull::convex_ccw(points, self) {
             Some(tol) => self.close_checked(tol),
