@@ -4,6 +4,16 @@
 //! others' outcomes (no stack to pop), so frame-to-frame changes such as a marker
 //! moving inside the outline cost no branch mispredictions.
 //!
+//! # Speed (measured, session 6)
+//!
+//! On the treadmill trial's feet callgrind counts 1,446 instructions and 2.4 simulated
+//! branch mispredictions per support polygon against the general hull's 1,567 and 13.2,
+//! but on the x86-64 machine at hand the wall time was not better (`assess` A/B within
+//! ±2 %; the synthetic `soles/*` benches of crates/zmp/benches/zmp.rs slower: two
+//! rectangles 188 → 235 ns, two marker feet 237 → 431 ns), probably stalls that
+//! callgrind does not model (stores and loads at computed ring indices). So the
+//! facade does not use it yet; it is kept, tested, for the next attempt.
+//!
 //! # Why the vertices are the general hull's
 //!
 //! Each decision here is the sign of an orientation `orient(a, b, c)` of three input
