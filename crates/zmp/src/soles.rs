@@ -18,7 +18,7 @@
 //!
 //! Each decision here is the sign of an orientation `orient(a, b, c)` of three input
 //! points and is accepted only when it is clear: |computed| > 2·tol.area, with tol the
-//! general hull's [`Tolerance`] (area L²·10⁻¹², L the points' extent). The computed
+//! general hull's `Tolerance` (area L²·10⁻¹², L the points' extent). The computed
 //! value is within 8ε·L² ≈ 1.8·10⁻¹⁵·L² of the exact one (each difference of
 //! coordinates is correctly rounded, each product and the final difference add one
 //! rounding), so every accepted sign is the exact sign, and a positive one exceeds
