@@ -1,5 +1,5 @@
-//! The default LZ4 chunk encoder (record-aware, `mcap_io::lz4_delta`) against liblz4 on
-//! the same chunks: those `poise assess` writes for a generated CDR log (CDR verdicts
+//! poise's record-aware LZ4 chunk encoder (`ChunkCompressor::record_lz4`) against the
+//! default LZ4 (liblz4's fast mode at acceleration 4, 64 KiB blocks) on the same chunks: those `poise assess` writes for a generated CDR log (CDR verdicts
 //! and the 30 Hz JSON scene, 1 MiB chunks), taken from a `--compression none` output.
 //! Prints each encoder's bytes, then times them (throughput in uncompressed bytes).
 //!
@@ -61,28 +61,16 @@ fn chunks() -> Vec<Vec<u8>> {
         .collect()
 }
 
-/// liblz4's fast mode at acceleration 4 on 64 KiB blocks: the previous default.
-fn liblz4_acc4(records: &[u8], out: &mut Vec<u8>) -> usize {
-    let mode = Some(lz4::block::CompressionMode::FAST(4));
-    let mut n = 7 + 4;
-    for block in records.chunks(64 << 10) {
-        out.resize(lz4::block::compress_bound(block.len()).expect("bound"), 0);
-        let k = lz4::block::compress_to_buffer(block, mode, false, out).expect("lz4");
-        n += 4 + k.min(block.len());
-    }
-    n
-}
-
 fn bench(c: &mut Criterion) {
     let chunks = chunks();
     let total: usize = chunks.iter().map(Vec::len).sum();
-    let mut records = ChunkCompressor::new(Compression::Lz4, 0).expect("lz4");
+    let mut records = ChunkCompressor::record_lz4();
+    let mut acc4 = ChunkCompressor::new(Compression::Lz4, 0).expect("lz4");
     let mut fast1 = ChunkCompressor::new(Compression::Lz4, 1).expect("lz4");
-    let mut scratch = Vec::new();
     let mut sizes = [0usize; 3];
     for chunk in &chunks {
         sizes[0] += records.compress(chunk).expect("records").len();
-        sizes[1] += liblz4_acc4(chunk, &mut scratch);
+        sizes[1] += acc4.compress(chunk).expect("acc 4").len();
         sizes[2] += fast1.compress(chunk).expect("fast").len();
     }
     println!(
@@ -114,7 +102,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             chunks
                 .iter()
-                .map(|ch| liblz4_acc4(ch, &mut scratch))
+                .map(|ch| acc4.compress(ch).expect("acc 4").len())
                 .sum::<usize>()
         });
     });

@@ -1,13 +1,15 @@
-//! Real `poise assess` outputs with the default LZ4 (poise's record-aware encoder): every
-//! chunk decodes with liblz4, as a frame (`lz4::Decoder`) and block by block
-//! (`lz4::block::decompress`), to exactly the records of the `--compression none`
-//! output; and the file stays within 1.3× the size of liblz4's (level 1).
+//! poise's record-aware LZ4 encoder (`ChunkCompressor::record_lz4`) on the chunks of real
+//! `poise assess` outputs (CDR and JSON input; taken from `--compression none`): every
+//! frame decodes with liblz4, as a frame (`lz4::Decoder`) and block by block
+//! (`lz4::block::decompress`), to exactly the chunk's records, and the bytes stay within
+//! 1.3× the default LZ4's (liblz4). The default output's chunks decode to the same
+//! records.
 
 use std::io::Read;
 use std::path::Path;
 
 use poise_cli::assess::{Engine, EngineSettings, OutputSettings, Outputs, assess_stream};
-use poise_cli::mcap_io::Compression;
+use poise_cli::mcap_io::{ChunkCompressor, Compression};
 use poise_cli::synth::{Encoding, Scenario, write_log};
 
 fn settings() -> EngineSettings {
@@ -92,16 +94,18 @@ fn default_lz4_chunks_decode_to_the_uncompressed_records() {
         )
         .expect("log");
         let plain = assess(&log, &dir.join("none.mcap"), Compression::None, 0);
-        let ours = assess(&log, &dir.join("lz4.mcap"), Compression::Lz4, 0);
-        let lib = assess(&log, &dir.join("lz4-1.mcap"), Compression::Lz4, 1);
-        let (plain, mine) = (chunks(&plain), chunks(&ours));
-        assert_eq!(plain.len(), mine.len());
+        let lib = assess(&log, &dir.join("lz4.mcap"), Compression::Lz4, 0);
+        let (plain, lib) = (chunks(&plain), chunks(&lib));
+        assert_eq!(plain.len(), lib.len());
         assert!(plain.len() > 3, "{} chunks", plain.len());
-        for ((c0, size0, records), (c1, size1, frame)) in plain.iter().zip(&mine) {
+        let mut enc = ChunkCompressor::record_lz4();
+        let (mut ours, mut theirs) = (0, 0);
+        for ((c0, size, records), (c1, _, lib_frame)) in plain.iter().zip(&lib) {
             assert_eq!((c0.as_str(), c1.as_str()), ("", "lz4"));
-            assert_eq!(size0, size1);
+            assert_eq!(*size as usize, records.len());
+            let frame = enc.compress(records).expect("record lz4");
             let mut back = Vec::new();
-            lz4::Decoder::new(frame.as_slice())
+            lz4::Decoder::new(frame)
                 .expect("frame header")
                 .read_to_end(&mut back)
                 .expect("liblz4 frame");
@@ -110,12 +114,18 @@ fn default_lz4_chunks_decode_to_the_uncompressed_records() {
                 by_blocks(frame, records.len()) == *records,
                 "{name}: blocks"
             );
+            ours += frame.len();
+            theirs += lib_frame.len();
+            let mut back = Vec::new();
+            lz4::Decoder::new(lib_frame.as_slice())
+                .expect("frame header")
+                .read_to_end(&mut back)
+                .expect("default frame");
+            assert!(back == *records, "{name}: the default's frame");
         }
         assert!(
-            ours.len() * 10 <= lib.len() * 13,
-            "{name}: {} B against liblz4's {} B",
-            ours.len(),
-            lib.len()
+            ours * 10 <= theirs * 13,
+            "{name}: {ours} B against liblz4's {theirs} B"
         );
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -20,7 +20,7 @@
 //! into the next records, while they agree). Runs under [`MIN_RUN`] bytes stay
 //! literals. Records without a same-length candidate (the JSON scene, whose numbers
 //! change width; a channel's first message; schemas and channels) take liblz4's own
-//! method instead: a 4-byte hash table of earlier positions of such records (so mostly
+//! method instead: a hash table (of 5 bytes) of earlier positions of such records (so mostly
 //! the channel's previous record), matches of at least 4 bytes, misses stepping faster
 //! the longer they run.
 //!
@@ -34,13 +34,17 @@
 //! never correctness. `lz4_tests.rs` decodes random record streams with liblz4 (frame
 //! and per block) and with a strict decoder that checks the end rules.
 //!
-//! **Trade, measured** (the chunks `poise assess` writes for 2·10⁴ generated CDR
-//! samples: CDR verdicts and the 30 Hz JSON scene; `cargo bench -p poise-cli --bench
-//! chunk_lz4`; callgrind of `poise assess` on the same log): 4.33 MB against liblz4
-//! acceleration 4's 4.20 MB (+3 %, 42 % of the records), in 0.8–0.9× its time on a
-//! loaded machine. Fewer mispredicted branches (0.65 M against 0.90 M) but more
-//! instructions (77 M against 60 M): the verdicts' masks are cheap, the scene's hash
-//! search is liblz4's method without its tuning, and bounds checks cost ~20 %.
+//! **Trade, measured** — it does not pay, so it is not the writer's default
+//! ([`super::ChunkCompressor::record_lz4`] reaches it). `poise assess` of 2·10⁴
+//! generated CDR samples (fat-LTO release, callgrind `--branch-sim=yes`): chunk
+//! flushing 83.4 M instructions and 0.59 M mispredicted branches, against 70.3 M and
+//! 0.90 M with liblz4 at acceleration 4; output 4.64 MB against 4.54 MB. At 10⁶
+//! samples: 232.4 MB against 226.8 MB (1.025×); CPU time even within the machine's
+//! noise (best of 3, interleaved, load 1.8–2.9: CDR 1.95 s against 1.78 s, JSON 4.13 s
+//! against 4.35 s). `cargo bench -p poise-cli --bench chunk_lz4`: 0.8–1.0× liblz4's
+//! time, +3 % bytes. The verdicts' word masks are cheap, but ~10 matches per record
+//! each cost an emit, and the scene's hash search is liblz4's method without its
+//! tuning (~40 % of the instructions for 20 % of the bytes).
 
 use super::lz4_seq::{self, MAX_OFFSET, MIN_MATCH, Sink};
 use super::records::op;
@@ -276,7 +280,7 @@ impl Block<'_> {
 
     /// LZ4's own search, over the records without a same-length candidate (the JSON
     /// scene, whose numbers change width; a channel's first message): each position's
-    /// 4 bytes are hashed, the table gives the latest earlier position with that hash
+    /// 5 bytes are hashed, the table gives the latest earlier position with that hash
     /// (from these records only, so mostly the channel's previous record), and a match
     /// is taken when its 4 bytes agree. Misses step faster the longer they run
     /// (liblz4's acceleration).
@@ -286,11 +290,13 @@ impl Block<'_> {
         let mut i = s.max(self.anchor);
         let mut misses = 0usize;
         while i < stop {
-            let Some(w) = src.get(i..).and_then(<[u8]>::first_chunk::<4>) else {
+            let Some(w) = src.get(i..).and_then(<[u8]>::first_chunk::<8>) else {
                 return;
             };
-            let h =
-                (u32::from_le_bytes(*w).wrapping_mul(2_654_435_761) >> (32 - HASH_BITS)) as usize;
+            let w = u64::from_le_bytes(*w);
+            // 5 bytes hashed (liblz4's LZ4_hash5): JSON repeats 4-byte pieces (`":0.`)
+            // too often for 4 to point at the right place.
+            let h = ((w << 24).wrapping_mul(889_523_592_379) >> (64 - HASH_BITS)) as usize;
             let Some(slot) = self.table.get_mut(h) else {
                 return;
             };
@@ -298,7 +304,10 @@ impl Block<'_> {
             *slot = (i + 1) as u32; // i < BLOCK_MAX
             if cand != 0 && cand <= i && i + 1 - cand <= MAX_OFFSET {
                 let d = i + 1 - cand;
-                let x = diff(src, i, i - d);
+                let x = src
+                    .get(i - d..)
+                    .and_then(<[u8]>::first_chunk::<8>)
+                    .map_or(u64::MAX, |c| u64::from_le_bytes(*c) ^ w);
                 if x as u32 == 0 {
                     i = self.matched(i, d, x);
                     misses = 0;
