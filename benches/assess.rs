@@ -9,7 +9,7 @@ use core::hint::black_box;
 use core::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector2;
-use poise::zmp::{ConvexPolygon, Sole};
+use poise::zmp::ConvexPolygon;
 use poise::{
     Assessor, AssessorSettings, FrontEndSettings, MarkerFrontEnd, MarkerMap, Preset, Sample,
     Subject,
@@ -151,8 +151,7 @@ fn support_points(samples: &[Sample], subject: &Subject) -> Vec<Vec<Vector2<f64>
         .collect()
 }
 
-/// The support polygon alone: hull returned by value, hull rebuilt in place, the soles'
-/// hull the assessor uses (`update_hull_of_soles`, same vertices), and the three
+/// The support polygon alone: hull returned by value, hull rebuilt in place, and the three
 /// signed distances the verdict needs (one at a time, and in one pass over the edges as
 /// the assessor asks them), cycling through the treadmill trial's samples.
 fn polygon_benches(c: &mut Criterion, samples: &[Sample], subject: &Subject) {
@@ -174,30 +173,6 @@ fn polygon_benches(c: &mut Criterion, samples: &[Sample], subject: &Subject) {
             i = (i + 1) % pts.len();
             black_box(
                 t.update_hull(black_box(&pts[i]))
-                    .map(|()| t.vertices().len()),
-            )
-        })
-    });
-    // The same points as soles (heel back edge + MT1, MT5, toe), the assessor's path.
-    let soles: Vec<Vec<Sole>> = pts
-        .iter()
-        .map(|p| {
-            p.chunks_exact(5)
-                .map(|f| Sole::Fan {
-                    back_left: f[0],
-                    back_right: f[1],
-                    front: [f[2], f[3], f[4]],
-                })
-                .collect()
-        })
-        .collect();
-    g.bench_function("update_hull_of_soles_per_sample", |b| {
-        let mut i = 0usize;
-        let mut t = ConvexPolygon::<12>::default();
-        b.iter(|| {
-            i = (i + 1) % soles.len();
-            black_box(
-                t.update_hull_of_soles(black_box(&soles[i]))
                     .map(|()| t.vertices().len()),
             )
         })

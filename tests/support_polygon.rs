@@ -1,19 +1,12 @@
 //! The support polygon of feet without markers: the rectangle's four corners give the
 //! same hull, vertex for vertex, as the corners with the CoP (which lies inside, or on
 //! the front edge when `cop_to_toe` = 0), whatever the contacts and the foot geometry,
-//! next to a foot with markers or not. And on every real trial: the soles' hull
-//! (`update_hull_of_soles`: each sole's hull from its shape, joined by bridges) and the
-//! assessor's polygon against the general hull of the same points, bit for bit.
+//! next to a foot with markers or not.
 #![allow(missing_docs)]
 
-mod common;
-
 use nalgebra::{Vector2, Vector3};
-use poise::zmp::{ConvexPolygon, Sole, soles};
-use poise::{
-    Contact, FootSample, FrontEndSettings, MarkerFrontEnd, MarkerMap, Preset, Sample, Subject,
-    SupportPolygon, support_polygon,
-};
+use poise::zmp::ConvexPolygon;
+use poise::{Contact, FootSample, Sample, Subject, SupportPolygon, support_polygon};
 use proptest::prelude::*;
 
 /// The five points of the rule before the change: corners and CoP (foot axis +x).
@@ -104,107 +97,4 @@ proptest! {
         let want = ConvexPolygon::<12>::hull(&pts).map(|p| p.vertices().to_vec()).unwrap_or_default();
         prop_assert_eq!(got.vertices(), &want[..]);
     }
-}
-
-/// The assessor's sole of one foot, rebuilt here with the facade's expressions (heel
-/// ± 0.6·(width/2) across the axis, MT1, MT5, toe; else the rectangle about the CoP).
-fn sole_of(f: &FootSample, subject: &Subject) -> Sole {
-    let cop = f.cop.xy();
-    let (heel, toe) = (f.heel.map(|h| h.xy()), f.toe.map(|t| t.xy()));
-    let axis = match (heel, toe) {
-        (Some(h), Some(t)) if (t - h).norm() > 1e-3 => (t - h) / (t - h).norm(),
-        _ => Vector2::x(),
-    };
-    let lateral = Vector2::new(-axis.y, axis.x);
-    let half_w = 0.5 * subject.foot_width;
-    match (heel, f.mt1, f.mt5, toe) {
-        (Some(h), Some(m1), Some(m5), Some(t)) => Sole::Fan {
-            back_left: h + lateral * (0.6 * half_w),
-            back_right: h - lateral * (0.6 * half_w),
-            front: [m1.xy(), m5.xy(), t],
-        },
-        _ => {
-            let back = cop - axis * subject.heel_to_cop;
-            let front = cop + axis * subject.cop_to_toe;
-            Sole::Quad([
-                back - lateral * half_w,
-                front - lateral * half_w,
-                front + lateral * half_w,
-                back + lateral * half_w,
-            ])
-        }
-    }
-}
-
-/// Every sample of every real trial: the support polygon equals the general hull of
-/// its points to the bit (or gives the same error); prints how many samples took the
-/// short cut per file.
-#[test]
-fn real_trials_give_the_general_hull() {
-    let files = common::all_files();
-    let mut differing = 0usize;
-    for path in &files {
-        let t = common::load(path);
-        let map = MarkerMap::resolve(Preset::Any, t.labels.iter().map(String::as_str));
-        let (subject, _) = Subject::from_record(&t.subject);
-        let mut front = MarkerFrontEnd::new(FrontEndSettings::default(), map, t.rate).unwrap();
-        let mut samples = Vec::new();
-        for (k, f) in t.frames.iter().enumerate() {
-            samples.extend(front.push(t.times[k], f, &t.plates[k]).sample);
-        }
-        while let Some(s) = front.finish() {
-            samples.push(s);
-        }
-        let (mut direct, mut two, mut diff) = (0usize, 0usize, 0usize);
-        for s in &samples {
-            let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
-            let soles: Vec<Sole> = s
-                .feet
-                .iter()
-                .filter(|f| f.contact.loaded().unwrap_or(!any_known))
-                .map(|f| sole_of(f, &subject))
-                .collect();
-            direct += usize::from(soles::decided_directly(&soles));
-            two += usize::from(soles.len() == 2);
-            let pts: Vec<Vector2<f64>> = soles
-                .iter()
-                .flat_map(|s| {
-                    let (p, n) = s.points();
-                    p.into_iter().take(n)
-                })
-                .collect();
-            let mut want = SupportPolygon::default();
-            let w = want.update_hull(&pts).ok().map(|()| bits(want.vertices()));
-            // The soles' hull, and the assessor's polygon (the general hull of the same
-            // points), against the general hull.
-            let mut got = SupportPolygon::default();
-            let r = got.update_hull_of_soles(&soles);
-            let g = r.ok().map(|()| bits(got.vertices()));
-            let mut facade = SupportPolygon::default();
-            support_polygon(&mut facade, s, &subject);
-            let f = (!facade.vertices().is_empty()).then(|| bits(facade.vertices()));
-            diff += usize::from(f != w);
-            diff += usize::from(g != w);
-        }
-        println!(
-            "  {}: {} samples, {} with two feet, {} by the short cut ({:.1} %), {} differing",
-            t.name,
-            samples.len(),
-            two,
-            direct,
-            100.0 * direct as f64 / samples.len().max(1) as f64,
-            diff
-        );
-        differing += diff;
-        if t.name.contains("treadmill") {
-            // The benchmark trial: every sample takes the short cut (a regression here
-            // is a silent slowdown, not a wrong polygon).
-            assert_eq!(direct, samples.len(), "{}", t.name);
-        }
-    }
-    assert_eq!(differing, 0);
-}
-
-fn bits(v: &[Vector2<f64>]) -> Vec<[u64; 2]> {
-    v.iter().map(|p| [p.x.to_bits(), p.y.to_bits()]).collect()
 }

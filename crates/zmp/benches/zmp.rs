@@ -1,6 +1,5 @@
 //! Speed targets of poise-zmp (issue 3): preview `step` (two axes, N_L = 320) median
-//! ≤ 200 ns; gains ≤ 2 ms; Tedrake's closed form for the whole reference walk; support
-//! polygons of soles (issue 6: the markerless paths must not get slower).
+//! ≤ 200 ns; gains ≤ 2 ms; Tedrake's closed form for the whole reference walk.
 #![allow(missing_docs)]
 
 use core::hint::black_box;
@@ -11,8 +10,8 @@ use nalgebra::Vector2;
 use nalgebra::Vector4;
 use poise_zmp::plan::PolySegment;
 use poise_zmp::{
-    ClosedFormLqr, ClosedFormSettings, ConvexPolygon, FootPose, FootstepPlan, GaitTiming,
-    PreviewController, PreviewGains, PreviewSettings, SegmentSolution, Side, Sole, straight_walk,
+    ClosedFormLqr, ClosedFormSettings, FootPose, FootstepPlan, GaitTiming, PreviewController,
+    PreviewGains, PreviewSettings, SegmentSolution, Side, straight_walk,
 };
 
 fn reference_steps() -> Vec<FootPose> {
@@ -68,96 +67,9 @@ fn bench_closed_form(c: &mut Criterion) {
     });
 }
 
-/// Support polygons of sole rectangles (a foot without markers, e.g. the CLI's body-state
-/// logs) and of marker feet, along a synthetic walk: one foot (4 corners: the outline
-/// path `update_hull_ccw` against `update_hull_of_soles`), two feet (8 corners: the
-/// general hull against `update_hull_of_soles`), two marker feet (10 points).
-fn bench_soles(c: &mut Criterion) {
-    let rect = |x: f64, y: f64| {
-        let (b, f, w) = (x - 0.05, x + 0.17, 0.05);
-        Sole::Quad([
-            Vector2::new(b, y - w),
-            Vector2::new(f, y - w),
-            Vector2::new(f, y + w),
-            Vector2::new(b, y + w),
-        ])
-    };
-    let fan = |x: f64, y: f64, k: usize| {
-        // MT1 wanders about the toe, as MT2 does on the treadmill trial.
-        let wobble = 0.002 * (k as f64 * 0.7).sin();
-        Sole::Fan {
-            back_left: Vector2::new(x - 0.05, y + 0.03),
-            back_right: Vector2::new(x - 0.05, y - 0.03),
-            front: [
-                Vector2::new(x + 0.165 + wobble, y + wobble),
-                Vector2::new(x + 0.11, y + 0.04 * y.signum()),
-                Vector2::new(x + 0.17, y),
-            ],
-        }
-    };
-    let walk: Vec<(f64, f64)> = (0..256)
-        .map(|k| {
-            let t = k as f64 / 256.0;
-            (0.3 * (t * core::f64::consts::TAU).sin(), 0.6 * t)
-        })
-        .collect();
-    let ones: Vec<Sole> = walk.iter().map(|&(l, _)| rect(l, 0.1)).collect();
-    let twos: Vec<[Sole; 2]> = walk
-        .iter()
-        .map(|&(l, r)| [rect(l, 0.1), rect(r, -0.1)])
-        .collect();
-    let markers: Vec<[Sole; 2]> = walk
-        .iter()
-        .enumerate()
-        .map(|(k, &(l, r))| [fan(l, 0.1, k), fan(r, -0.1, k)])
-        .collect();
-    let points = |s: &[Sole]| {
-        let mut v = Vec::new();
-        for s in s {
-            let (p, n) = s.points();
-            v.extend_from_slice(&p[..n]);
-        }
-        v
-    };
-    let one_pts: Vec<Vec<Vector2<f64>>> = ones
-        .iter()
-        .map(|s| points(core::slice::from_ref(s)))
-        .collect();
-    let two_pts: Vec<Vec<Vector2<f64>>> = twos.iter().map(|s| points(s)).collect();
-    let marker_pts: Vec<Vec<Vector2<f64>>> = markers.iter().map(|s| points(s)).collect();
-    let mut g = c.benchmark_group("soles");
-    let mut poly = ConvexPolygon::<12>::default();
-    let mut i = 0usize;
-    let mut next = || {
-        i = (i + 1) % 256;
-        i
-    };
-    g.bench_function("one_rectangle_update_hull_ccw", |b| {
-        b.iter(|| black_box(poly.update_hull_ccw(black_box(&one_pts[next()]))))
-    });
-    g.bench_function("one_rectangle_update_hull_of_soles", |b| {
-        b.iter(|| {
-            black_box(poly.update_hull_of_soles(black_box(core::slice::from_ref(&ones[next()]))))
-        })
-    });
-    g.bench_function("two_rectangles_update_hull", |b| {
-        b.iter(|| black_box(poly.update_hull(black_box(&two_pts[next()]))))
-    });
-    g.bench_function("two_rectangles_update_hull_of_soles", |b| {
-        b.iter(|| black_box(poly.update_hull_of_soles(black_box(&twos[next()]))))
-    });
-    g.bench_function("two_marker_feet_update_hull", |b| {
-        b.iter(|| black_box(poly.update_hull(black_box(&marker_pts[next()]))))
-    });
-    g.bench_function("two_marker_feet_update_hull_of_soles", |b| {
-        b.iter(|| black_box(poly.update_hull_of_soles(black_box(&markers[next()]))))
-    });
-    g.finish();
-}
-
 criterion_group! {
     name = benches;
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    targets = bench_preview, bench_closed_form, bench_soles
+    targets = bench_preview, bench_closed_form
 }
 criterion_main!(benches);

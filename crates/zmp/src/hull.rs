@@ -43,13 +43,6 @@ pub(crate) fn check(points: &[Vector2<f64>]) -> Result<Tolerance, ZmpError> {
     tolerance((hi - lo).norm_squared())
 }
 
-/// The tolerance of the bounding box `lo`–`hi` (m), the same expression as the chain's.
-/// Errors: `DegenerateGeometry` for an empty, zero or infinite box.
-pub(crate) fn tolerance_of_box(lo: Vector2<f64>, hi: Vector2<f64>) -> Result<Tolerance, ZmpError> {
-    let (dx, dy) = (hi.x - lo.x, hi.y - lo.y);
-    tolerance(dx * dx + dy * dy)
-}
-
 /// The tolerance for a squared extent `extent2` (m²). Errors: `DegenerateGeometry`
 /// for none.
 fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
@@ -63,11 +56,10 @@ fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
     }
 }
 
-/// `a` before `b` in (x, y) lexicographic order (both comparisons made, no branch:
-/// the same truth value as the short-circuit form).
+/// `a` before `b` in (x, y) lexicographic order.
 #[inline]
 pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
-    (a.x < b.x) | ((a.x == b.x) & (a.y < b.y))
+    a.x < b.x || (a.x == b.x && a.y < b.y)
 }
 
 /// Monotone chain (Andrew 1979) of at most [`SMALL`] points: pushes the hull vertices

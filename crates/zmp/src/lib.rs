@@ -48,7 +48,6 @@ pub mod polygon;
 pub mod preview;
 pub mod preview_gains;
 pub mod riccati;
-pub mod soles;
 #[cfg(feature = "std")]
 pub mod whole_trial;
 
@@ -63,4 +62,3 @@ pub use polygon::ConvexPolygon;
 pub use preview::{PreviewController, PreviewGains, PreviewOutput};
 pub use preview_gains::{FeedbackGains, PreviewSettings, solve_gains};
 pub use riccati::RiccatiSettings;
-pub use soles::Sole;

@@ -10,7 +10,6 @@ use serde::{Deserialize, Serialize};
 use crate::error::ZmpError;
 use crate::hull::{self, Tolerance};
 use crate::math;
-use crate::soles::{self, Sole};
 
 /// A convex polygon with at most `N` vertices, stored counter-clockwise (seen from +z),
 /// no three consecutive vertices collinear. Coordinates in metres, ground plane (TS x, y).
@@ -86,9 +85,6 @@ impl<const N: usize> fmt::Debug for ConvexPolygon<N> {
     }
 }
 
-/// Most points [`ConvexPolygon::update_hull_of_soles`] takes (three soles of five).
-pub const MAX_SOLE_POINTS: usize = 15;
-
 /// 2-D cross product `(b - a) × (c - a)`: positive when `a → b → c` turns left.
 #[inline]
 pub(crate) fn orient(a: &Vector2<f64>, b: &Vector2<f64>, c: &Vector2<f64>) -> f64 {
@@ -150,52 +146,6 @@ impl<const N: usize> ConvexPolygon<N> {
             Some(tol) => self.close_checked(tol),
             None => self.update_hull(points),
         }
-    }
-
-    /// Makes `self` the support polygon of one or two foot soles: the same vertices and
-    /// errors as [`ConvexPolygon::update_hull`] of all their points (each sole's
-    /// [`Sole::points`], in order), built from the soles' known shapes by a fixed set
-    /// of orientation tests instead of the sort and chain when every test is clear of
-    /// the collinearity tolerance (why that gives the same vertices: the `soles` module
-    /// docs); any other input, e.g. a front point behind the back edge, overlapping
-    /// soles or three soles, takes the general hull. Errors: those of `update_hull`,
-    /// and `BufferTooSmall` for more than [`MAX_SOLE_POINTS`] points (four soles).
-    #[inline]
-    pub fn update_hull_of_soles(&mut self, soles: &[Sole]) -> Result<(), ZmpError> {
-        if let [Sole::Quad(corners)] = soles {
-            // One quad: the outline path (the same vertices and errors as the general
-            // hull, `update_hull_ccw`), the cheapest for a lone sole rectangle.
-            return self.update_hull_ccw(corners);
-        }
-        if let Some(tol) = soles::soles_hull(soles, self) {
-            return self.close_checked(tol);
-        }
-        // The general hull of all the points, in the soles' order.
-        let mut all = [Vector2::zeros(); MAX_SOLE_POINTS];
-        let mut n = 0;
-        for s in soles {
-            let (pts, count) = s.points();
-            for p in pts.iter().take(count) {
-                let Some(slot) = all.get_mut(n) else {
-                    self.clear();
-                    return Err(ZmpError::BufferTooSmall {
-                        needed: soles.len() * 5,
-                        got: MAX_SOLE_POINTS,
-                    });
-                };
-                *slot = *p;
-                n += 1;
-            }
-        }
-        self.update_hull(all.get(..n).unwrap_or(&[]))
-    }
-
-    /// Sets the vertices (already a hull). Errors: `TooManyVertices` beyond `N`.
-    pub(crate) fn set_vertices(&mut self, v: &[Vector2<f64>]) -> Result<(), ZmpError> {
-        self.clear();
-        self.vertices
-            .extend_from_slice(v)
-            .map_err(|()| ZmpError::TooManyVertices { capacity: N })
     }
 
     /// Forgets the vertices.
