@@ -65,7 +65,7 @@ fn bench(c: &mut Criterion) {
     let chunks = chunks();
     let total: usize = chunks.iter().map(Vec::len).sum();
     let mut records = ChunkCompressor::record_lz4();
-    let mut acc4 = ChunkCompressor::new(Compression::Lz4, 0).expect("lz4");
+    let mut acc4 = ChunkCompressor::liblz4_fast(4);
     let mut fast1 = ChunkCompressor::new(Compression::Lz4, 1).expect("lz4");
     let mut sizes = [0usize; 3];
     for chunk in &chunks {

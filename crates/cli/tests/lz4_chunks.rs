@@ -2,8 +2,9 @@
 //! `poise assess` outputs (CDR and JSON input; taken from `--compression none`): every
 //! frame decodes with liblz4, as a frame (`lz4::Decoder`) and block by block
 //! (`lz4::block::decompress`), to exactly the chunk's records, and the bytes stay within
-//! 1.3× the default LZ4's (liblz4). The default output's chunks decode to the same
-//! records.
+//! 1.3× liblz4's (level 1: its fast mode at acceleration 1). The default output's
+//! chunks are exactly these frames (level 0 is this encoder), and liblz4's decode to the
+//! same records.
 
 use std::io::Read;
 use std::path::Path;
@@ -94,16 +95,24 @@ fn default_lz4_chunks_decode_to_the_uncompressed_records() {
         )
         .expect("log");
         let plain = assess(&log, &dir.join("none.mcap"), Compression::None, 0);
-        let lib = assess(&log, &dir.join("lz4.mcap"), Compression::Lz4, 0);
-        let (plain, lib) = (chunks(&plain), chunks(&lib));
+        let lib = assess(&log, &dir.join("lz4.mcap"), Compression::Lz4, 1);
+        let default = assess(&log, &dir.join("default.mcap"), Compression::Lz4, 0);
+        let (plain, lib, default) = (chunks(&plain), chunks(&lib), chunks(&default));
         assert_eq!(plain.len(), lib.len());
+        assert_eq!(plain.len(), default.len());
         assert!(plain.len() > 3, "{} chunks", plain.len());
         let mut enc = ChunkCompressor::record_lz4();
         let (mut ours, mut theirs) = (0, 0);
-        for ((c0, size, records), (c1, _, lib_frame)) in plain.iter().zip(&lib) {
-            assert_eq!((c0.as_str(), c1.as_str()), ("", "lz4"));
+        for (((c0, size, records), (c1, _, lib_frame)), (c2, _, default_frame)) in
+            plain.iter().zip(&lib).zip(&default)
+        {
+            assert_eq!((c0.as_str(), c1.as_str(), c2.as_str()), ("", "lz4", "lz4"));
             assert_eq!(*size as usize, records.len());
             let frame = enc.compress(records).expect("record lz4");
+            assert!(
+                frame == default_frame.as_slice(),
+                "{name}: the default's frame"
+            );
             let mut back = Vec::new();
             lz4::Decoder::new(frame)
                 .expect("frame header")
@@ -120,8 +129,8 @@ fn default_lz4_chunks_decode_to_the_uncompressed_records() {
             lz4::Decoder::new(lib_frame.as_slice())
                 .expect("frame header")
                 .read_to_end(&mut back)
-                .expect("default frame");
-            assert!(back == *records, "{name}: the default's frame");
+                .expect("liblz4's frame");
+            assert!(back == *records, "{name}: liblz4's frame");
         }
         assert!(
             ours * 10 <= theirs * 13,

@@ -48,12 +48,12 @@ pub struct AssessArgs {
     #[arg(long)]
     pub no_scene: bool,
     /// Chunk compression of the output MCAP. Per 10^6 CDR verdicts with the 30 Hz scene:
-    /// lz4 ~227 MB; zstd ~113 MB, ~1.8x the CPU time of lz4; none ~530 MB, ~0.8x.
+    /// lz4 ~232 MB; zstd ~113 MB, ~1.8x the CPU time of lz4; none ~530 MB, ~0.8x.
     #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
-    /// Compression level (0: the default, for lz4 its fast mode at acceleration 4; zstd 1-22;
-    /// lz4 1-2 = acceleration 1, ~3% smaller and ~1.3x the compression time; lz4 3-12 =
-    /// high-compression mode).
+    /// Compression level (0: the default, for lz4 poise's record-aware encoder; zstd 1-22;
+    /// lz4 1-2 = liblz4 at acceleration 1, ~4% smaller for ~1.25x the total CPU time; lz4
+    /// 3-12 = high-compression mode).
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub compression_level: u32,
     /// No progress bar and no summary table.

@@ -1,24 +1,14 @@
 //! Chunk compression for the MCAP writer: one pass over a whole chunk into a reused
 //! buffer. LZ4 is written as an LZ4 frame (the MCAP "lz4" compression) of independent
 //! blocks, without the optional content checksum: the chunk's own CRC-32 already guards
-//! the records, so hashing them a second time buys nothing. Every level uses liblz4
-//! (64 KiB blocks); poise's record-aware encoder ([`super::lz4_delta`]) is available as
-//! [`ChunkCompressor::record_lz4`] for measurement.
+//! the records, so hashing them a second time buys nothing. The default LZ4 level is
+//! poise's record-aware encoder ([`super::lz4_delta`]); levels 1–12 are liblz4's (64 KiB
+//! blocks).
 
 use std::io;
 
 use super::lz4_delta::RecordLz4;
 use super::write::Compression;
-
-/// LZ4 acceleration of the default level. With 64 KiB blocks ([`LZ4_BLOCK_MAX`]) it
-/// compresses a verdict chunk (CDR verdicts and the 30 Hz scene) in ~60 % of the time of
-/// acceleration 1 with 4 MiB blocks, for ~2 % more bytes: `poise assess` of 10⁶
-/// generated CDR samples took 1.56–1.59 CPU s against 1.79–1.81 s (shared machine, 3
-/// runs each, same minute), writing 226.8 MB against 222.3 MB; acceleration 2: 1.61 s,
-/// 225.3 MB; 8: 1.59 s, 245.5 MB. The blocks are ordinary LZ4 blocks: every decoder
-/// reads them. poise's record-aware encoder ([`ChunkCompressor::record_lz4`]) is not
-/// the default: it came out even with this in time and 2 % larger ([`super::lz4_delta`]).
-pub(super) const LZ4_ACCELERATION: i32 = 4;
 
 /// Largest LZ4 frame block (block-size code 4), bytes. Below 64 KiB liblz4 indexes
 /// positions with 16 bits, so its hash table holds twice the entries in the same cache
@@ -89,9 +79,9 @@ impl std::fmt::Debug for ChunkCompressor {
 }
 
 impl ChunkCompressor {
-    /// `level`: 0 for the default (zstd's; for LZ4 the fast mode at acceleration
-    /// [`LZ4_ACCELERATION`]); zstd 1–22; LZ4 1–2 the fast mode at acceleration 1 (liblz4's
-    /// default), 3–12 LZ4 HC.
+    /// `level`: 0 for the default (zstd's; for LZ4 poise's record-aware encoder,
+    /// [`ChunkCompressor::record_lz4`]); zstd 1–22; LZ4 1–2 liblz4's fast mode at
+    /// acceleration 1 (liblz4's default), 3–12 LZ4 HC.
     ///
     /// # Errors
     /// When the zstd compressor cannot be made.
@@ -99,11 +89,11 @@ impl ChunkCompressor {
         let level = i32::try_from(level).unwrap_or(i32::MAX);
         let codec = match compression {
             Compression::None => Codec::None,
-            Compression::Lz4 => Codec::Lz4(match level {
-                0 => Some(lz4::block::CompressionMode::FAST(LZ4_ACCELERATION)),
-                1 | 2 => None,
-                _ => Some(lz4::block::CompressionMode::HIGHCOMPRESSION(level)),
-            }),
+            Compression::Lz4 => match level {
+                0 => Codec::Records(RecordLz4::default()),
+                1 | 2 => Codec::Lz4(None),
+                _ => Codec::Lz4(Some(lz4::block::CompressionMode::HIGHCOMPRESSION(level))),
+            },
             Compression::Zstd => Codec::Zstd(Box::new(zstd::bulk::Compressor::new(level)?)),
         };
         Ok(Self {
@@ -114,12 +104,30 @@ impl ChunkCompressor {
 
     /// MCAP "lz4" chunks from poise's record-aware encoder ([`super::lz4_delta`]):
     /// standard LZ4 frames whose matches come from each record's predecessor on its
-    /// channel. Not what [`super::McapWriter`] uses (see [`LZ4_ACCELERATION`]); here for
-    /// benches and tests.
+    /// channel. The default LZ4 level of [`ChunkCompressor::new`].
     #[must_use]
     pub fn record_lz4() -> Self {
         Self {
             codec: Codec::Records(RecordLz4::default()),
+            out: Vec::new(),
+        }
+    }
+
+    /// MCAP "lz4" chunks from liblz4's fast mode at `acceleration` (1: liblz4's
+    /// default), 64 KiB blocks: the reference the chunk bench measures the default
+    /// against. Acceleration 4 (the default level before the record-aware encoder)
+    /// compressed a verdict chunk (CDR verdicts and the 30 Hz scene) in ~60 % of the time
+    /// of acceleration 1 with 4 MiB blocks, for ~2 % more bytes: `poise assess` of 10⁶
+    /// generated CDR samples took 1.56–1.59 CPU s against 1.79–1.81 s (shared machine, 3
+    /// runs each, same minute), writing 226.8 MB against 222.3 MB; acceleration 2: 1.61 s,
+    /// 225.3 MB; 8: 1.59 s, 245.5 MB. The record-aware encoder then took 1.46 / 1.32 CPU s
+    /// against acceleration 4's 1.53 / 1.55 (CDR in) and 2.28 / 1.99 against 2.41 / 2.03
+    /// (JSON in), quiet machine, interleaved, best of 3, for 2.5 % more bytes (232.4 MB
+    /// against 226.8 MB).
+    #[must_use]
+    pub fn liblz4_fast(acceleration: i32) -> Self {
+        Self {
+            codec: Codec::Lz4(Some(lz4::block::CompressionMode::FAST(acceleration))),
             out: Vec::new(),
         }
     }

@@ -34,14 +34,17 @@
 //! never correctness. `lz4_tests.rs` decodes random record streams with liblz4 (frame
 //! and per block) and with a strict decoder that checks the end rules.
 //!
-//! **Trade, measured** — it does not pay, so it is not the writer's default
-//! ([`super::ChunkCompressor::record_lz4`] reaches it). `poise assess` of 2·10⁴
+//! **Trade, measured.** It is the writer's default LZ4 level
+//! ([`super::ChunkCompressor::record_lz4`]): fewer mispredicted branches outweigh more
+//! instructions. On a quiet machine (load 0.6–1.0), `poise assess` of 10⁶ generated
+//! samples, interleaved with liblz4 at acceleration 4, best of 3, two rounds: CDR in
+//! 1.46 / 1.32 CPU s against 1.53 / 1.55, JSON in 2.28 / 1.99 against 2.41 / 2.03.
+//! Under load the two were even. `poise assess` of 2·10⁴
 //! generated CDR samples (fat-LTO release, callgrind `--branch-sim=yes`): chunk
 //! flushing 83.4 M instructions and 0.59 M mispredicted branches, against 70.3 M and
 //! 0.90 M with liblz4 at acceleration 4; output 4.64 MB against 4.54 MB. At 10⁶
-//! samples: 232.4 MB against 226.8 MB (1.025×); CPU time even within the machine's
-//! noise (best of 3, interleaved, load 1.8–2.9: CDR 1.95 s against 1.78 s, JSON 4.13 s
-//! against 4.35 s). `cargo bench -p poise-cli --bench chunk_lz4`: 0.8–1.0× liblz4's
+//! samples: 232.4 MB against 226.8 MB (1.025×); on a loaded machine (load 1.8–2.9)
+//! CDR 1.95 s against 1.78 s, JSON 4.13 s against 4.35 s. `cargo bench -p poise-cli --bench chunk_lz4`: 0.8–1.0× liblz4's
 //! time, +3 % bytes. The verdicts' word masks are cheap, but ~10 matches per record
 //! each cost an emit, and the scene's hash search is liblz4's method without its
 //! tuning (~40 % of the instructions for 20 % of the bytes).
