@@ -12,17 +12,6 @@ use poise_cli::synth::{Encoding, Scenario, write_log};
 
 const SAMPLES: u64 = 20_000;
 
-fn settings() -> EngineSettings {
-    EngineSettings {
-        preset: poise::Preset::Any,
-        roles: Vec::new(),
-        subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
-        frontend: poise::FrontEndSettings::default(),
-        assessor: poise::AssessorSettings::default(),
-        joints: Default::default(),
-    }
-}
-
 fn bench(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("poise-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -46,7 +35,7 @@ fn bench(c: &mut Criterion) {
         let out = dir.join(format!("out-{name}.mcap"));
         g.bench_function(name, |b| {
             b.iter(|| {
-                let engine = Engine::new(settings()).expect("engine");
+                let engine = Engine::new(EngineSettings::default()).expect("engine");
                 let outputs =
                     Outputs::create(Some(&out), None, &OutputSettings::default()).expect("outputs");
                 let (report, outputs) =

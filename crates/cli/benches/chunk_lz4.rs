@@ -15,17 +15,6 @@ use poise_cli::synth::{Encoding, Scenario, write_log};
 
 const SAMPLES: u64 = 20_000;
 
-fn settings() -> EngineSettings {
-    EngineSettings {
-        preset: poise::Preset::Any,
-        roles: Vec::new(),
-        subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
-        frontend: poise::FrontEndSettings::default(),
-        assessor: poise::AssessorSettings::default(),
-        joints: Default::default(),
-    }
-}
-
 /// The uncompressed records of every chunk of `poise assess` on a generated CDR log.
 fn chunks() -> Vec<Vec<u8>> {
     let dir = std::env::temp_dir().join(format!("poise-bench-lz4-{}", std::process::id()));
@@ -45,7 +34,7 @@ fn chunks() -> Vec<Vec<u8>> {
         compression: Compression::None,
         ..OutputSettings::default()
     };
-    let engine = Engine::new(settings()).expect("engine");
+    let engine = Engine::new(EngineSettings::default()).expect("engine");
     let outputs = Outputs::create(Some(&out), None, &output).expect("outputs");
     let input = std::fs::File::open(&log).expect("log");
     let (_, outputs) = assess_stream(input, engine, outputs, None, true).expect("assess");

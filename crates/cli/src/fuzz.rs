@@ -54,14 +54,7 @@ pub fn json(data: &[u8]) {
 
 /// The whole `poise assess` pipeline on an arbitrary byte stream as an MCAP file.
 pub fn mcap(data: &[u8]) {
-    let settings = EngineSettings {
-        preset: poise::Preset::Any,
-        roles: Vec::new(),
-        subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
-        frontend: poise::FrontEndSettings::default(),
-        assessor: poise::AssessorSettings::default(),
-        joints: Default::default(),
-    };
+    let settings = EngineSettings::default();
     let (Ok(engine), Ok(outputs)) = (
         Engine::new(settings),
         Outputs::create(None, None, &crate::assess::OutputSettings::default()),

@@ -13,24 +13,13 @@ use poise_cli::assess::{Engine, EngineSettings, OutputSettings, Outputs, assess_
 use poise_cli::mcap_io::{ChunkCompressor, Compression};
 use poise_cli::synth::{Encoding, Scenario, write_log};
 
-fn settings() -> EngineSettings {
-    EngineSettings {
-        preset: poise::Preset::Any,
-        roles: Vec::new(),
-        subject: poise::Subject::from_record(&poise::SubjectRecord::default()).0,
-        frontend: poise::FrontEndSettings::default(),
-        assessor: poise::AssessorSettings::default(),
-        joints: Default::default(),
-    }
-}
-
 fn assess(log: &Path, out: &Path, compression: Compression, level: u32) -> Vec<u8> {
     let output = OutputSettings {
         compression,
         compression_level: level,
         ..OutputSettings::default()
     };
-    let engine = Engine::new(settings()).expect("engine");
+    let engine = Engine::new(EngineSettings::default()).expect("engine");
     let outputs = Outputs::create(Some(out), None, &output).expect("outputs");
     let input = std::fs::File::open(log).expect("log");
     let (_, outputs) = assess_stream(input, engine, outputs, None, true).expect("assess");

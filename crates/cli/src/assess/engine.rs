@@ -57,6 +57,22 @@ pub struct EngineSettings {
     pub joints: crate::joints::JointSettings,
 }
 
+impl Default for EngineSettings {
+    /// Any known marker-set preset, no explicit roles, the default subject
+    /// ([`poise::SubjectRecord::default`]) and default front-end, assessor and joint
+    /// settings: what `poise assess` uses without `--markers` and `--subject`.
+    fn default() -> Self {
+        Self {
+            preset: Preset::Any,
+            roles: Vec::new(),
+            subject: Subject::from_record(&poise::SubjectRecord::default()).0,
+            frontend: FrontEndSettings::default(),
+            assessor: AssessorSettings::default(),
+            joints: crate::joints::JointSettings::default(),
+        }
+    }
+}
+
 /// Frame rate assumed when a log has a single marker frame, Hz.
 pub const SINGLE_FRAME_RATE: f64 = 100.0;
 
