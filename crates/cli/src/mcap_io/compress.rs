@@ -21,10 +21,12 @@ const LZ4_BLOCK_MAX: usize = 64 << 10;
 const LZ4_FLG: u8 = 0b0110_0000;
 /// Block maximum size 64 KiB (LZ4 frame format §"BD byte": code 4).
 const LZ4_BD: u8 = 0b0100_0000;
+/// Block maximum size 4 MiB (LZ4 frame format §"BD byte": code 7).
+pub(super) const LZ4_BD_4MIB: u8 = 0b0111_0000;
 
 /// xxHash32 of a short (< 16 bytes) input with seed 0 (xxHash spec, "XXH32 algorithm",
 /// steps 1, 4, 5 and 6), for the frame header checksum.
-pub(super) const fn xxh32_short(input: &[u8]) -> u32 {
+const fn xxh32_short(input: &[u8]) -> u32 {
     const P1: u32 = 0x9E37_79B1;
     const P2: u32 = 0x85EB_CA77;
     const P3: u32 = 0xC2B2_AE3D;
@@ -44,17 +46,23 @@ pub(super) const fn xxh32_short(input: &[u8]) -> u32 {
     h
 }
 
-/// The frame header: magic, FLG, BD and the header checksum, the second byte of the
-/// descriptor's xxHash32 (LZ4 frame format §"Header Checksum").
-const LZ4_FRAME_HEADER: [u8; 7] = [
-    0x04,
-    0x22,
-    0x4D,
-    0x18,
-    LZ4_FLG,
-    LZ4_BD,
-    (xxh32_short(&[LZ4_FLG, LZ4_BD]) >> 8) as u8,
-];
+/// The frame header for block maximum size `bd` (a BD byte): magic, FLG ([`LZ4_FLG`]),
+/// BD and the header checksum, the second byte of the descriptor's xxHash32 (LZ4 frame
+/// format §"Header Checksum").
+pub(super) const fn lz4_frame_header(bd: u8) -> [u8; 7] {
+    [
+        0x04,
+        0x22,
+        0x4D,
+        0x18,
+        LZ4_FLG,
+        bd,
+        (xxh32_short(&[LZ4_FLG, bd]) >> 8) as u8,
+    ]
+}
+
+/// The header of liblz4's frames here (64 KiB blocks).
+const LZ4_FRAME_HEADER: [u8; 7] = lz4_frame_header(LZ4_BD);
 
 enum Codec {
     None,
@@ -187,21 +195,30 @@ fn lz4_frame(
         let body = at + 4;
         let room = out.get_mut(body..).unwrap_or_default();
         let n = lz4::block::compress_to_buffer(block, mode, false, room)?;
-        if n > 0 && n < block.len() {
-            put(out, &mut at, &(n as u32).to_le_bytes());
-            at += n;
-        } else {
-            // Incompressible: stored as is, flagged by the size's high bit.
-            put(out, &mut at, &(block.len() as u32 | 1 << 31).to_le_bytes());
-            put(out, &mut at, block);
-        }
+        close_block(out, &mut at, block, (n > 0).then_some(n));
     }
     put(out, &mut at, &0u32.to_le_bytes()); // end mark
     Ok(at)
 }
 
+/// Closes the frame block at `*at` whose body was encoded in place after its 4-byte size
+/// field: `encoded` bytes when that is smaller than `block`, else (`None`, or no smaller)
+/// the block stored as is, flagged by the size's high bit. Advances `at` past it.
+pub(super) fn close_block(out: &mut [u8], at: &mut usize, block: &[u8], encoded: Option<usize>) {
+    match encoded {
+        Some(n) if n < block.len() => {
+            put(out, at, &(n as u32).to_le_bytes());
+            *at += n;
+        }
+        _ => {
+            put(out, at, &(block.len() as u32 | 1 << 31).to_le_bytes());
+            put(out, at, block);
+        }
+    }
+}
+
 /// Copies `bytes` to `out[*at..]` (sized by the caller) and advances `at`.
-fn put(out: &mut [u8], at: &mut usize, bytes: &[u8]) {
+pub(super) fn put(out: &mut [u8], at: &mut usize, bytes: &[u8]) {
     if let Some(slot) = out.get_mut(*at..*at + bytes.len()) {
         slot.copy_from_slice(bytes);
     }

@@ -49,6 +49,7 @@
 //! each cost an emit, and the scene's hash search is liblz4's method without its
 //! tuning (~40 % of the instructions for 20 % of the bytes).
 
+use super::compress::{LZ4_BD_4MIB, close_block, lz4_frame_header, put};
 use super::lz4_seq::{self, MAX_OFFSET, MIN_MATCH, Sink};
 use super::records::op;
 
@@ -161,27 +162,12 @@ impl RecordLz4 {
                 next = stop;
             }
             let (n, full) = enc.finish();
-            if !full && n < block.len() {
-                put(out, &mut at, &(n as u32).to_le_bytes());
-                at += n;
-            } else {
-                // Incompressible: stored as is, flagged by the size's high bit.
-                put(out, &mut at, &(block.len() as u32 | 1 << 31).to_le_bytes());
-                put(out, &mut at, block);
-            }
+            close_block(out, &mut at, block, (!full).then_some(n));
             start = end;
         }
         put(out, &mut at, &0u32.to_le_bytes()); // end mark
         at
     }
-}
-
-/// Copies `bytes` to `out[*at..]` (sized by the caller) and advances `at`.
-fn put(out: &mut [u8], at: &mut usize, bytes: &[u8]) {
-    if let Some(slot) = out.get_mut(*at..*at + bytes.len()) {
-        slot.copy_from_slice(bytes);
-    }
-    *at += bytes.len();
 }
 
 /// The record at `at`: its end (clamped to the chunk), the distance of its candidate
@@ -224,20 +210,8 @@ fn record(
     (stop, d, same)
 }
 
-/// xxHash32 of the frame descriptor: `super::compress::xxh32_short`.
-const FRAME_HEADER: [u8; 7] = {
-    const FLG: u8 = 0b0110_0000; // version 01, independent blocks, no checksums
-    const BD: u8 = 0b0111_0000; // block maximum size 4 MiB (code 7)
-    [
-        0x04,
-        0x22,
-        0x4D,
-        0x18,
-        FLG,
-        BD,
-        (super::compress::xxh32_short(&[FLG, BD]) >> 8) as u8,
-    ]
-};
+/// Independent blocks of up to 4 MiB ([`BLOCK_MAX`]), no checksums.
+const FRAME_HEADER: [u8; 7] = lz4_frame_header(LZ4_BD_4MIB);
 
 /// The XOR of the 8-byte words at `a` and `b` of `src` (little-endian: byte `k` of the
 /// word is bits `8k..8k+8`); all ones when either is out of range, so that an
