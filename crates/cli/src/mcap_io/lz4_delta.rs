@@ -81,13 +81,13 @@ struct Channel {
 }
 
 impl Channel {
-    /// The candidate for a record of `len`: (start, same length?).
-    fn candidate(&self, len: u64) -> Option<(usize, bool)> {
-        if let Some(r) = self.ways.iter().find(|r| r.at != 0 && r.len == len) {
-            return Some((r.at - 1, true));
-        }
-        let latest = self.ways.get((self.next + WAYS - 1) % WAYS)?;
-        (latest.at != 0).then(|| (latest.at - 1, false))
+    /// The start of the latest remembered record of `len` bytes, the candidate for a
+    /// record of that length.
+    fn candidate(&self, len: u64) -> Option<usize> {
+        self.ways
+            .iter()
+            .find(|r| r.at != 0 && r.len == len)
+            .map(|r| r.at - 1)
     }
 
     fn remember(&mut self, at: usize, len: u64) {
@@ -157,8 +157,8 @@ impl RecordLz4 {
                 table: &mut self.table,
             };
             while next < end {
-                let (stop, d, same) = record(&mut self.channels, records, next, start);
-                enc.segment(next - start, stop.min(end) - start, d, same);
+                let (stop, d) = record(&mut self.channels, records, next, start);
+                enc.segment(next - start, stop.min(end) - start, d);
                 next = stop;
             }
             let (n, full) = enc.finish();
@@ -170,18 +170,18 @@ impl RecordLz4 {
     }
 }
 
-/// The record at `at`: its end (clamped to the chunk), the distance of its candidate
-/// (0: none) and whether that candidate has the same length. The candidate lies in the
-/// block starting at `block` and within [`MAX_OFFSET`].
+/// The record at `at`: its end (clamped to the chunk) and the distance back to its
+/// candidate, the channel's latest earlier record of the same length (`None`: none, or
+/// not in the block starting at `block`, or beyond [`MAX_OFFSET`]).
 fn record(
     channels: &mut Vec<Channel>,
     records: &[u8],
     at: usize,
     block: usize,
-) -> (usize, usize, bool) {
+) -> (usize, Option<usize>) {
     let head = records.get(at..).and_then(<[u8]>::first_chunk::<11>);
     let Some(head) = head else {
-        return (records.len(), 0, false);
+        return (records.len(), None);
     };
     let [opcode, l0, l1, l2, l3, l4, l5, l6, l7, c0, c1] = *head;
     let len = u64::from_le_bytes([l0, l1, l2, l3, l4, l5, l6, l7]);
@@ -190,24 +190,24 @@ fn record(
         .and_then(|l| (at + 9).checked_add(l))
         .filter(|&s| s <= records.len());
     let Some(stop) = stop else {
-        return (records.len(), 0, false);
+        return (records.len(), None);
     };
     if opcode != op::MESSAGE || len < 2 {
-        return (stop, 0, false);
+        return (stop, None);
     }
     let channel = usize::from(u16::from_le_bytes([c0, c1]));
     if channels.len() <= channel {
         channels.resize(channel + 1, Channel::default());
     }
     let Some(state) = channels.get_mut(channel) else {
-        return (stop, 0, false);
+        return (stop, None);
     };
-    let (d, same) = match state.candidate(len) {
-        Some((from, same)) if from >= block && at - from <= MAX_OFFSET => (at - from, same),
-        _ => (0, false),
-    };
+    let d = state
+        .candidate(len)
+        .filter(|&from| from >= block && at - from <= MAX_OFFSET)
+        .map(|from| at - from);
     state.remember(at, len);
-    (stop, d, same)
+    (stop, d)
 }
 
 /// Independent blocks of up to 4 MiB ([`BLOCK_MAX`]), no checksums.
@@ -245,13 +245,12 @@ struct Block<'a> {
 
 impl Block<'_> {
     /// Encodes positions `s..e` of the block (one record, or its part in this block):
-    /// matching at distance `d` word by word when `same` (a same-length candidate),
-    /// else through the hash table.
-    fn segment(&mut self, s: usize, e: usize, d: usize, same: bool) {
-        if same && (1..=MAX_OFFSET).contains(&d) {
-            self.words(s, e, d);
-        } else {
-            self.hashed(s, e);
+    /// matching word by word at distance `d` when there is a same-length candidate
+    /// there, else through the hash table.
+    fn segment(&mut self, s: usize, e: usize, d: Option<usize>) {
+        match d {
+            Some(d) if (1..=MAX_OFFSET).contains(&d) => self.words(s, e, d),
+            _ => self.hashed(s, e),
         }
     }
 
