@@ -1,6 +1,8 @@
-//! poise's record-aware LZ4 chunk encoder (`ChunkCompressor::record_lz4`) against the
-//! default LZ4 (liblz4's fast mode at acceleration 4, 64 KiB blocks) on the same chunks: those `poise assess` writes for a generated CDR log (CDR verdicts
-//! and the 30 Hz JSON scene, 1 MiB chunks), taken from a `--compression none` output.
+//! poise's record-aware LZ4 chunk encoder (`ChunkCompressor::record_lz4`, the default
+//! LZ4 level) against liblz4's fast mode at acceleration 4 (64 KiB blocks, the default
+//! before it) on the same chunks: those `poise assess` writes for a generated CDR log
+//! (CDR verdicts and the 30 Hz JSON scene, 1 MiB chunks), taken from a
+//! `--compression none` output.
 //! Prints each encoder's bytes, then times them (throughput in uncompressed bytes).
 //!
 //! `cargo bench -p poise-cli --bench chunk_lz4 -- --warm-up-time 1 --measurement-time 3`
