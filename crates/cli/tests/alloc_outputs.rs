@@ -89,7 +89,8 @@ fn encoding_a_verdict_and_its_scene_allocates_nothing() {
     let subject = Subject::default();
     let (mut cdr, mut json, mut scene_buf) = (CdrWriter::default(), Vec::new(), Vec::new());
     let mut reason = String::new();
-    let mut scene = SceneWriter::default();
+    // Both scene encodings (CDR, the default, and JSON).
+    let mut scenes = [VerdictEncoding::Cdr, VerdictEncoding::Json].map(SceneWriter::new);
     let mut encode = |(ns, s, v): &(u64, Sample, Verdict)| {
         write_reason(v.reason, &mut reason);
         let m = VerdictMsg::new(*ns, "/body", v, Some(s), Some(&reason));
@@ -100,9 +101,11 @@ fn encoding_a_verdict_and_its_scene_allocates_nothing() {
         json.clear();
         write_json(&m, &mut json);
         scene_buf.clear();
-        scene
-            .write(*ns, v, Some(s), &subject, &mut scene_buf)
-            .expect("scene");
+        for scene in &mut scenes {
+            scene
+                .write(*ns, v, Some(s), &subject, &mut scene_buf)
+                .expect("scene");
+        }
         cdr.bytes().len() + json.len() + scene_buf.len()
     };
     // Set-up: the buffers grow to their largest message.

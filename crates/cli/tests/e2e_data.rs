@@ -1,6 +1,7 @@
 //! End to end on every recording in `../shared/data/`: import → assess; one verdict per
 //! sample; the output opens with poise and with the Python `mcap` package (and its CDR
-//! verdicts decode with `mcap-ros2-support` when installed); CSV and MCAP verdicts agree,
+//! verdicts and scene decode with `mcap-ros2-support` when installed); CSV and MCAP
+//! verdicts agree,
 //! for CDR verdicts (the default) on every file and JSON verdicts on the first.
 
 mod common;
@@ -18,8 +19,9 @@ fn verdict(m: &Msg) -> VerdictMsg<'_> {
     decode(enc, &m.data).expect("verdict decodes")
 }
 
-/// Python script: count the verdicts and sum their finite XCoM margins, decoding CDR with
-/// mcap-ros2-support (exit 3 when it is not installed) and JSON with `json`.
+/// Python script: count the verdicts and sum their finite XCoM margins, and count the
+/// scene updates and sum the x of their line points, decoding CDR with mcap-ros2-support
+/// (`nodecoder` when it is not installed) and JSON with `json`.
 const PY_VERDICTS: &str = r#"
 import sys, json, math
 from mcap.reader import make_reader
@@ -28,22 +30,59 @@ try:
     factories = [DecoderFactory()]
 except ImportError:
     factories = []
-n, total, cdr = 0, 0.0, False
+n, total, cdr, scenes, line_x = 0, 0.0, False, 0, 0.0
 with open(sys.argv[1], 'rb') as f:
     r = make_reader(f, decoder_factories=factories)
-    for schema, channel, message in r.iter_messages(topics=['/poise/verdict']):
-        n += 1
+    for schema, channel, message in r.iter_messages(topics=['/poise/verdict', '/poise/scene']):
+        scene = channel.topic == '/poise/scene'
+        n += not scene
+        scenes += scene
         if channel.message_encoding == 'cdr':
             cdr = True
             if not factories:
                 continue
-            x = factories[0].decoder_for('cdr', schema)(message.data).xcom_margin
+            m = factories[0].decoder_for('cdr', schema)(message.data)
+            if scene:
+                line_x += sum(p.x for e in m.entities for l in e.lines for p in l.points)
+                continue
+            x = m.xcom_margin
         else:
-            x = json.loads(message.data)['xcom_margin']
+            m = json.loads(message.data)
+            if scene:
+                line_x += sum(p['x'] for e in m['entities'] for l in e['lines'] for p in l['points'])
+                continue
+            x = m['xcom_margin']
         if x is not None and math.isfinite(x):
             total += x
-print(n, repr(total) if (factories or not cdr) else 'nodecoder')
+if factories or not cdr:
+    print(n, repr(total), scenes, repr(line_x))
+else:
+    print(n, 'nodecoder', scenes)
 "#;
+
+/// The x of every line point of the scene updates on `/poise/scene`, summed, decoded by
+/// poise (CDR through its decoder, JSON through serde_json), and their count.
+fn scene_line_x(output: &[Msg]) -> (usize, f64) {
+    let scenes = on(output, "/poise/scene");
+    let mut sum = 0.0;
+    for m in &scenes {
+        if m.schema == poise_cli::assess::scene::SCENE_UPDATE_CDR {
+            for e in poise_cli::assess::scene::decode_cdr(&m.data).expect("CDR scene") {
+                sum += e.lines.iter().flatten().map(|p| p[0]).sum::<f64>();
+            }
+        } else {
+            let j: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON scene");
+            for e in j["entities"].as_array().expect("entities") {
+                for l in e["lines"].as_array().expect("lines") {
+                    for p in l["points"].as_array().expect("points") {
+                        sum += p["x"].as_f64().expect("x");
+                    }
+                }
+            }
+        }
+    }
+    (scenes.len(), sum)
+}
 
 #[test]
 fn every_recording_imports_and_assesses_one_verdict_per_sample() {
@@ -173,6 +212,20 @@ fn every_recording_imports_and_assesses_one_verdict_per_sample() {
                     assert!(
                         (sum - xcom_sum).abs() <= 1e-9 * xcom_sum.abs().max(1.0),
                         "{stem}: python decodes xcom margins summing to {sum}, poise {xcom_sum}"
+                    );
+                    // The scene (CDR foxglove_msgs/msg/SceneUpdate, or JSON), decoded
+                    // by Python on its own.
+                    let (scenes, line_x) = scene_line_x(&output);
+                    let py_scenes: usize = words
+                        .next()
+                        .and_then(|w| w.parse().ok())
+                        .expect("scene count");
+                    let py_x: f64 = words.next().and_then(|w| w.parse().ok()).expect("line x");
+                    assert_eq!(py_scenes, scenes, "{stem}: scene updates");
+                    assert!(scenes > 0 && line_x != 0.0, "{stem}: scenes with outlines");
+                    assert!(
+                        (py_x - line_x).abs() <= 1e-9 * line_x.abs().max(1.0),
+                        "{stem}: python decodes scene line x summing to {py_x}, poise {line_x}"
                     );
                 }
                 None => panic!("{stem}: python printed {text}"),

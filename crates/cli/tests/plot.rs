@@ -17,6 +17,34 @@ fn plots_png_and_svg_from_verdicts() {
         "-q",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // The figure's outlines come from the scene: CDR (the default) and JSON give the same.
+    let vj = dir.join("vj.mcap");
+    let o = run(&[
+        "assess",
+        ex.to_str().unwrap(),
+        "-o",
+        vj.to_str().unwrap(),
+        "-q",
+        "--verdict-encoding",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cdr = poise_cli::plot::read_series(&v).expect("CDR log");
+    let json = poise_cli::plot::read_series(&vj).expect("JSON log");
+    assert_eq!(cdr.outlines.len(), json.outlines.len());
+    assert!(
+        cdr.outlines
+            .iter()
+            .filter(|o| !o.bos.is_empty() && !o.support.is_empty())
+            .count()
+            > cdr.outlines.len() / 2,
+        "outlines drawn"
+    );
+    for (c, j) in cdr.outlines.iter().zip(&json.outlines) {
+        assert_eq!((c.t, c.class), (j.t, j.class));
+        assert_eq!(c.bos, j.bos, "BoS at {}", c.t);
+        assert_eq!(c.support, j.support, "support at {}", c.t);
+    }
     for ext in ["png", "svg"] {
         let fig = dir.join(format!("fig.{ext}"));
         let o = run(&["plot", v.to_str().unwrap(), "-o", fig.to_str().unwrap()]);

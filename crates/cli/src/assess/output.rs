@@ -39,7 +39,8 @@ pub struct OutputSettings {
     /// Compression level: 0 for the default (zstd's own; LZ4's fast mode at acceleration
     /// 4); zstd 1–22; LZ4 1–2 acceleration 1, 3–12 LZ4 HC.
     pub compression_level: u32,
-    /// Verdict encoding. Default CDR (`poise/msg/Verdict`).
+    /// Verdict encoding, also the scene's. Default CDR (`poise/msg/Verdict`, with a
+    /// `foxglove_msgs/msg/SceneUpdate` CDR scene).
     pub verdict_encoding: VerdictEncoding,
     /// Scene updates per second of log time, Hz; 0 writes one with every verdict; `None`
     /// writes no scene channel. Default [`DEFAULT_SCENE_RATE`]. A scene is written with
@@ -156,11 +157,11 @@ impl Outputs {
                 let verdict =
                     out.channel(VERDICT_TOPIC, name, schema_enc, schema_text.as_bytes(), enc)?;
                 let scene = match settings.scene_rate {
-                    Some(_) => Some(out.json_channel(
-                        SCENE_TOPIC,
-                        schema::SCENE_UPDATE,
-                        scene::SCENE_UPDATE_SCHEMA,
-                    )?),
+                    Some(_) => {
+                        let (name, schema_enc, text, enc) =
+                            scene::scene_channel(settings.verdict_encoding);
+                        Some(out.channel(SCENE_TOPIC, name, schema_enc, text.as_bytes(), enc)?)
+                    }
                     None => None,
                 };
                 let events =
@@ -189,7 +190,10 @@ impl Outputs {
             }
             None => None,
         };
-        let mut buf = Buffers::default();
+        let mut buf = Buffers {
+            scene: SceneWriter::new(settings.verdict_encoding),
+            ..Buffers::default()
+        };
         buf.bytes.reserve(4096);
         Ok(Self {
             mcap,

@@ -1,4 +1,5 @@
-//! `foxglove.SceneUpdate` entities for the 3-D panel, three per update:
+//! Foxglove scene updates for the 3-D panel (`foxglove_msgs/msg/SceneUpdate` in CDR beside
+//! CDR verdicts, `foxglove.SceneUpdate` in JSON beside JSON verdicts), three entities each:
 //! - `poise`: CoM (at height and on the ground), XCoM, ZMP, measured CoP, saddle point,
 //!   the feet's extrapolated CoPs joined by a line, and the required step target;
 //! - `poise/bos`: the BoS outline of eq. 9 on the ground (a closed line strip, in the
@@ -15,12 +16,17 @@ use poise::{Sample, Subject, Verdict, VerdictClass};
 #[cfg(test)]
 use serde::Serialize;
 
+mod cdr;
 mod json;
 #[cfg(test)]
 mod tests;
 
+pub use cdr::{DecodedEntity, SCENE_UPDATE_CDR, SCENE_UPDATE_ROS2MSG, decode as decode_cdr};
+
 use super::geometry::{bos_outline, saddle_frame, support_polygon};
+use crate::cdr::CdrWriter;
 use crate::schema::Time;
+use crate::verdict::VerdictEncoding;
 
 /// Entity id of the points (CoM, XCoM, ZMP, CoP, saddle point, feet, step target).
 pub const POINTS_ENTITY: &str = "poise";
@@ -137,13 +143,6 @@ struct SpherePrim {
 }
 
 #[cfg_attr(test, derive(Serialize))]
-#[cfg_attr(
-    not(test),
-    expect(
-        dead_code,
-        reason = "the empty arrays are written as literals; the tests' serde form reads them"
-    )
-)]
 struct LinePrim<'a> {
     #[cfg_attr(test, serde(rename = "type"))]
     kind: u8,
@@ -163,13 +162,6 @@ struct KeyValue {
 }
 
 #[cfg_attr(test, derive(Serialize))]
-#[cfg_attr(
-    not(test),
-    expect(
-        dead_code,
-        reason = "the empty arrays are written as literals; the tests' serde form reads them"
-    )
-)]
 struct Entity<'a> {
     timestamp: Time,
     frame_id: &'static str,
@@ -188,13 +180,6 @@ struct Entity<'a> {
 }
 
 #[cfg_attr(test, derive(Serialize))]
-#[cfg_attr(
-    not(test),
-    expect(
-        dead_code,
-        reason = "the empty arrays are written as literals; the tests' serde form reads them"
-    )
-)]
 struct SceneUpdate<'a> {
     deletions: [u8; 0],
     entities: [Entity<'a>; 3],
@@ -254,9 +239,30 @@ fn line(points: &[Xyz], thickness: f64, color: Rgba) -> LinePrim<'_> {
     }
 }
 
-/// Writes `foxglove.SceneUpdate` messages into reused buffers.
+/// The MCAP (schema name, schema encoding, schema text, message encoding) of the scene
+/// written beside verdicts in `encoding`.
+#[must_use]
+pub fn scene_channel(
+    encoding: VerdictEncoding,
+) -> (&'static str, &'static str, &'static str, &'static str) {
+    match encoding {
+        VerdictEncoding::Cdr => (SCENE_UPDATE_CDR, "ros2msg", SCENE_UPDATE_ROS2MSG, "cdr"),
+        VerdictEncoding::Json => (
+            crate::schema::SCENE_UPDATE,
+            "jsonschema",
+            SCENE_UPDATE_SCHEMA,
+            "json",
+        ),
+    }
+}
+
+/// Writes scene updates into reused buffers, in the encoding of the verdicts they go
+/// with ([`scene_channel`]; the default, CDR, as the verdicts' default).
 #[derive(Default)]
 pub struct SceneWriter {
+    /// CDR (`foxglove_msgs/msg/SceneUpdate`) or JSON (`foxglove.SceneUpdate`).
+    encoding: VerdictEncoding,
+    cdr: CdrWriter,
     spheres: Vec<SpherePrim>,
     feet: Vec<Xyz>,
     bos: Vec<Xyz>,
@@ -275,8 +281,17 @@ impl std::fmt::Debug for SceneWriter {
 }
 
 impl SceneWriter {
-    /// Appends the JSON scene of one verdict to `out`. `subject` gives d_h (the BoS
-    /// half-depth, eq. 9) and the foot geometry of the support polygon.
+    /// A writer of scenes in `encoding` (the verdicts' encoding).
+    #[must_use]
+    pub fn new(encoding: VerdictEncoding) -> Self {
+        Self {
+            encoding,
+            ..Self::default()
+        }
+    }
+
+    /// Appends the scene of one verdict to `out`, in the writer's encoding. `subject`
+    /// gives d_h (the BoS half-depth, eq. 9) and the foot geometry of the support polygon.
     ///
     /// # Errors
     /// A serialisation error (not expected: every field is plain data).
@@ -373,7 +388,13 @@ impl SceneWriter {
                 ),
             ],
         };
-        json::update(&update, out, &mut self.styles);
+        match self.encoding {
+            VerdictEncoding::Cdr => {
+                cdr::update(&update, &mut self.cdr);
+                out.extend_from_slice(self.cdr.bytes());
+            }
+            VerdictEncoding::Json => json::update(&update, out, &mut self.styles),
+        }
         #[cfg(test)]
         if let Some(serde) = self.check.as_mut() {
             serde.clear();

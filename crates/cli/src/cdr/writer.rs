@@ -55,6 +55,12 @@ impl CdrWriter {
         self
     }
 
+    /// A `uint8`.
+    pub fn u8(&mut self, v: u8) -> &mut Self {
+        self.buf.push(v);
+        self
+    }
+
     /// A `bool`.
     pub fn bool(&mut self, v: bool) -> &mut Self {
         self.buf.push(u8::from(v));

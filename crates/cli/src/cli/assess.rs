@@ -21,7 +21,9 @@ pub struct AssessArgs {
     /// Input MCAP log (`-` for standard input).
     pub input: PathBuf,
     /// Verdict MCAP output: one verdict per sample (poise/msg/Verdict CDR, or poise.Verdict
-    /// JSON with --verdict-encoding json), foxglove.SceneUpdate, detected gait events.
+    /// JSON with --verdict-encoding json), the Foxglove scene in the same encoding
+    /// (foxglove_msgs/msg/SceneUpdate CDR, or foxglove.SceneUpdate JSON), detected gait
+    /// events.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Verdict CSV output.
@@ -36,8 +38,9 @@ pub struct AssessArgs {
     /// TOML file (`preset = "..."` and a [roles] table, e.g. `left_heel = "LHEE"`).
     #[arg(long, default_value = "any")]
     pub markers: String,
-    /// Verdict encoding in the output MCAP: cdr (ROS 2 poise/msg/Verdict, ~400 bytes, what
-    /// Foxglove and mcap-ros2-support decode) or json (poise.Verdict, ~1 KB).
+    /// Verdict (and scene) encoding in the output MCAP: cdr (ROS 2 poise/msg/Verdict, ~400
+    /// bytes, and foxglove_msgs/msg/SceneUpdate: what Foxglove and mcap-ros2-support
+    /// decode) or json (poise.Verdict, ~1 KB, and foxglove.SceneUpdate).
     #[arg(long, value_enum, default_value_t = VerdictEncoding::Cdr)]
     pub verdict_encoding: VerdictEncoding,
     /// Foxglove scene updates (CoM, XCoM, ZMP, BoS outline, support polygon) per second of

@@ -83,7 +83,8 @@ struct Collect {
     schemas: std::collections::HashMap<u16, String>,
     /// Verdict channels and their message encoding.
     verdict_channels: std::collections::HashMap<u16, String>,
-    scene_channels: std::collections::HashSet<u16>,
+    /// Scene channels: whether CDR (else JSON).
+    scene_channels: std::collections::HashMap<u16, bool>,
     s: Series,
 }
 
@@ -121,6 +122,35 @@ fn scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
     Some(o)
 }
 
+/// [`scene_outlines`] of a CDR scene.
+fn cdr_scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
+    let entities = crate::assess::scene::decode_cdr(data).ok()?;
+    let mut o = Outlines {
+        t,
+        ..Outlines::default()
+    };
+    let points = |e: &crate::assess::scene::DecodedEntity| {
+        e.lines
+            .iter()
+            .flatten()
+            .map(|p| (p[0], p[1]))
+            .collect::<Vec<_>>()
+    };
+    for e in &entities {
+        match e.id.as_str() {
+            crate::assess::scene::BOS_ENTITY => {
+                o.bos = points(e);
+                if let Some((_, class)) = e.metadata.iter().find(|(k, _)| k == "class") {
+                    o.class = class_index(class);
+                }
+            }
+            crate::assess::scene::SUPPORT_ENTITY => o.support = points(e),
+            _ => {}
+        }
+    }
+    Some(o)
+}
+
 fn nan(x: Option<f64>) -> f64 {
     x.unwrap_or(f64::NAN)
 }
@@ -136,15 +166,23 @@ impl Visitor for Collect {
                     .insert(c.id, c.message_encoding.clone());
             }
             Some(crate::schema::SCENE_UPDATE) if c.message_encoding == "json" => {
-                self.scene_channels.insert(c.id);
+                self.scene_channels.insert(c.id, false);
+            }
+            Some(crate::assess::scene::SCENE_UPDATE_CDR) if c.message_encoding == "cdr" => {
+                self.scene_channels.insert(c.id, true);
             }
             _ => {}
         }
     }
     fn message(&mut self, h: &MessageHeader, data: &[u8]) -> anyhow::Result<()> {
         let t = h.log_time as f64 * 1e-9;
-        if self.scene_channels.contains(&h.channel_id) {
-            self.s.outlines.extend(scene_outlines(t, data));
+        if let Some(&cdr) = self.scene_channels.get(&h.channel_id) {
+            let outlines = if cdr {
+                cdr_scene_outlines(t, data)
+            } else {
+                scene_outlines(t, data)
+            };
+            self.s.outlines.extend(outlines);
             return Ok(());
         }
         let Some(encoding) = self.verdict_channels.get(&h.channel_id) else {

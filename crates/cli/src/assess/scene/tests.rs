@@ -1,4 +1,5 @@
-//! The hand-written scene JSON is serde_json's, byte for byte, and carries the outlines.
+//! The hand-written scene JSON is serde_json's, byte for byte, and carries the outlines;
+//! the CDR scene carries the same entities.
 
 use nalgebra::Vector3;
 use poise::{Assessor, AssessorSettings, Contact, FootSample, Sample, Subject};
@@ -8,34 +9,16 @@ use super::*;
 #[test]
 fn hand_written_scene_json_equals_serde_json() {
     let subject = Subject::default();
-    let mut a = Assessor::new(AssessorSettings::default(), subject).expect("assessor");
     let mut w = SceneWriter {
+        encoding: VerdictEncoding::Json,
         check: Some(Vec::new()),
         ..SceneWriter::default()
     };
     let mut with_outline = 0;
-    for i in 0..300 {
-        let b = crate::synth::body_state(i, 100.0, crate::synth::Scenario::Overground);
-        let v3 = |p: Option<crate::schema::Vec3>| {
-            p.map(|p| Vector3::new(p.x, p.y, p.z)).expect("synthetic")
-        };
-        let foot = |f: &crate::schema::FootState| {
-            FootSample::from_cop(
-                v3(f.cop),
-                if f.contact { Contact::On } else { Contact::Off },
-            )
-        };
-        let s = Sample::new(
-            b.timestamp.seconds(),
-            v3(b.com),
-            Some(v3(b.com_velocity)),
-            [foot(&b.left), foot(&b.right)],
-        );
-        let v = a.assess(&s);
+    for (i, (ns, s, v)) in walk(300).into_iter().enumerate() {
+        let sample = s.as_ref();
         let mut out = Vec::new();
-        let sample = (i % 50 != 0).then_some(&s); // and a few without a sample
-        w.write(b.timestamp.to_nanos(), &v, sample, &subject, &mut out)
-            .expect("scene");
+        w.write(ns, &v, sample, &subject, &mut out).expect("scene");
         let serde = w.check.as_deref().expect("check");
         assert_eq!(
             String::from_utf8_lossy(&out),
@@ -53,6 +36,120 @@ fn hand_written_scene_json_equals_serde_json() {
         assert_eq!(json["entities"][2]["id"], SUPPORT_ENTITY);
     }
     assert!(with_outline > 200, "{with_outline}");
+}
+
+/// The assessed synthetic walk: (log time ns, sample, verdict), every 50th without its
+/// sample (a scene of the verdict alone).
+fn walk(n: u64) -> Vec<(u64, Option<Sample>, poise::Verdict)> {
+    let subject = Subject::default();
+    let mut a = Assessor::new(AssessorSettings::default(), subject).expect("assessor");
+    (0..n)
+        .map(|i| {
+            let b = crate::synth::body_state(i, 100.0, crate::synth::Scenario::Overground);
+            let v3 = |p: Option<crate::schema::Vec3>| {
+                p.map(|p| Vector3::new(p.x, p.y, p.z)).expect("synthetic")
+            };
+            let foot = |f: &crate::schema::FootState| {
+                FootSample::from_cop(
+                    v3(f.cop),
+                    if f.contact { Contact::On } else { Contact::Off },
+                )
+            };
+            let s = Sample::new(
+                b.timestamp.seconds(),
+                v3(b.com),
+                Some(v3(b.com_velocity)),
+                [foot(&b.left), foot(&b.right)],
+            );
+            let v = a.assess(&s);
+            (b.timestamp.to_nanos(), (i % 50 != 0).then_some(s), v)
+        })
+        .collect()
+}
+
+#[test]
+fn the_cdr_scene_carries_the_json_scene_entities() {
+    // The JSON scene (serde_json's bytes, checked above) parsed by serde_json against the
+    // CDR scene of the same verdict through the CDR decoder: ids, frames, stamps, metadata,
+    // sphere centres and line points agree (the JSON numbers are the same rounded values:
+    // serde's shortest text reads back to the same f64). Python's mcap-ros2-support decodes
+    // the CDR form independently in tests/e2e_data.rs.
+    let subject = Subject::default();
+    let mut json_w = SceneWriter {
+        encoding: VerdictEncoding::Json,
+        ..SceneWriter::default()
+    };
+    let mut cdr_w = SceneWriter::default();
+    assert_eq!(cdr_w.encoding, VerdictEncoding::Cdr, "CDR is the default");
+    let (mut lengths, mut points) = (std::collections::BTreeSet::new(), 0);
+    for (ns, s, v) in walk(300) {
+        let (mut js, mut cd) = (Vec::new(), Vec::new());
+        json_w
+            .write(ns, &v, s.as_ref(), &subject, &mut js)
+            .expect("json");
+        cdr_w
+            .write(ns, &v, s.as_ref(), &subject, &mut cd)
+            .expect("cdr");
+        lengths.insert(cd.len());
+        let json: serde_json::Value = serde_json::from_slice(&js).expect("JSON");
+        let cdr = decode_cdr(&cd).expect("CDR decodes");
+        let entities = json["entities"].as_array().expect("entities");
+        assert_eq!(cdr.len(), entities.len());
+        let xyz = |p: &serde_json::Value| ["x", "y", "z"].map(|k| p[k].as_f64().expect("number"));
+        for (c, j) in cdr.iter().zip(entities) {
+            assert_eq!(c.id, j["id"].as_str().expect("id"));
+            assert_eq!(c.frame_id, "world");
+            let stamp = &j["timestamp"];
+            let sec = stamp["sec"].as_u64().expect("sec");
+            let nsec = stamp["nsec"].as_u64().expect("nsec");
+            assert_eq!(c.stamp_ns, sec * 1_000_000_000 + nsec);
+            assert_eq!(
+                c.metadata,
+                vec![(
+                    "class".to_owned(),
+                    crate::verdict::class_name(v.class).to_owned()
+                )]
+            );
+            let spheres: Vec<[f64; 3]> = j["spheres"]
+                .as_array()
+                .expect("spheres")
+                .iter()
+                .map(|s| xyz(&s["pose"]["position"]))
+                .collect();
+            assert_eq!(c.spheres, spheres, "{ns}");
+            let lines: Vec<Vec<[f64; 3]>> = j["lines"]
+                .as_array()
+                .expect("lines")
+                .iter()
+                .map(|l| {
+                    l["points"]
+                        .as_array()
+                        .expect("points")
+                        .iter()
+                        .map(xyz)
+                        .collect()
+                })
+                .collect();
+            points += lines.iter().map(Vec::len).sum::<usize>();
+            assert_eq!(c.lines, lines, "{ns}");
+        }
+    }
+    assert!(points > 300 * 20, "{points} line points");
+    // The layout repeats: a handful of lengths (point counts), not one per message.
+    assert!(lengths.len() <= 8, "{lengths:?}");
+}
+
+#[test]
+fn a_truncated_cdr_scene_is_an_error_not_a_panic() {
+    let (ns, s, v) = walk(2).pop().expect("one");
+    let mut out = Vec::new();
+    SceneWriter::default()
+        .write(ns, &v, s.as_ref(), &Subject::default(), &mut out)
+        .expect("cdr");
+    assert!(decode_cdr(&out).is_ok());
+    for cut in 0..out.len() {
+        assert!(decode_cdr(&out[..cut]).is_err(), "cut at {cut}");
+    }
 }
 
 fn fixed_point_text(x: f64) -> String {
