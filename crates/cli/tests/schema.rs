@@ -18,6 +18,8 @@ fn schema_lists_json_and_ros2msg_schemas() {
         "poise/msg/BodyState",
         "sensor_msgs/msg/JointState",
         "geometry_msgs/msg/PointStamped",
+        "foxglove_msgs/msg/SceneUpdate",
+        "foxglove.SceneUpdate",
     ] {
         assert!(out.contains(&format!("# {name}\n")), "{name} missing");
     }

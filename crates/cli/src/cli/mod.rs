@@ -23,7 +23,8 @@ pub const EXIT_NOTHING_ASSESSABLE: u8 = 3;
 pub const EXIT_DAMAGED: u8 = 4;
 
 /// `poise schema [NAME]`: the JSON Schemas of the JSON messages and the `ros2msg` texts of
-/// the CDR ones (the default verdict encoding and the ROS 2 inputs).
+/// the CDR ones (the default verdict encoding and the ROS 2 inputs), and the Foxglove scene
+/// update poise writes in either encoding.
 ///
 /// # Errors
 /// When `name` is not a schema poise defines.
@@ -34,6 +35,11 @@ pub fn schema(name: Option<&str>) -> anyhow::Result<u8> {
     let mut all: Vec<(&str, &str)> = sc::all_schemas().to_vec();
     all.extend([
         (crate::verdict::VERDICT_CDR, crate::verdict::VERDICT_ROS2MSG),
+        (
+            crate::assess::scene::SCENE_UPDATE_CDR,
+            crate::assess::scene::SCENE_UPDATE_ROS2MSG,
+        ),
+        (sc::SCENE_UPDATE, crate::assess::scene::SCENE_UPDATE_SCHEMA),
         (sc::ROS_BODY_STATE, sc::ROS_BODY_STATE_MSG),
         (sc::ROS_JOINT_STATE, sc::ROS_JOINT_STATE_MSG),
         (sc::ROS_POINT_STAMPED, sc::ROS_POINT_STAMPED_MSG),
