@@ -62,97 +62,169 @@ pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
     a.x < b.x || (a.x == b.x && a.y < b.y)
 }
 
-/// Monotone chain (Andrew 1979) of at most [`SMALL`] points: pushes the hull vertices
+/// Monotone chain (Andrew 1979) of at most [`SMALL`] points: writes the hull vertices
 /// into `poly` (emptied first), counter-clockwise from the lowest-x (then lowest-y)
 /// point, and returns the tolerance used. Errors as [`check`] (checked while sorting),
-/// and `TooManyVertices`.
+/// and `TooManyVertices` (`poly` then holds the first `N` vertices, no edges).
 ///
 /// Insertion sort by (x, y), then the lower chain left to right and the upper chain
 /// right to left, each popping while the last turn is not a strict left turn
-/// (orient ≤ tolerance counts as collinear, which also drops near-duplicates). The
-/// buffers are coordinate arrays of power-of-two length indexed through a mask, so
-/// every access is in bounds by construction (no bounds checks in the loops).
+/// (orient ≤ tolerance counts as collinear, which also drops near-duplicates).
+///
+/// Where things live, so that nothing is initialised or copied twice: the sorted points
+/// in one stack array (indexed through a mask: in bounds by construction); the lower
+/// chain straight in `poly`'s vertex slots when the n points fit there (its stack never
+/// holds more than n), else in a second array; the upper chain in place over the sorted
+/// points it has passed (its stack is never longer than the points it has read, so it
+/// only overwrites those); the top two chain entries in registers.
 pub(crate) fn monotone_chain<const N: usize>(
     points: &[Vector2<f64>],
     poly: &mut ConvexPolygon<N>,
 ) -> Result<Tolerance, ZmpError> {
-    const S: usize = SMALL - 1;
-    const C: usize = 2 * SMALL - 1;
-    let mut xs = [0.0; SMALL];
-    let mut ys = [0.0; SMALL];
-    let mut n = 0usize;
-    let (mut y_lo, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in points.iter().take(SMALL) {
-        if !(p.x.is_finite() && p.y.is_finite()) {
-            return Err(ZmpError::NonFinite { what: "points" });
-        }
-        y_lo = if p.y < y_lo { p.y } else { y_lo };
-        y_hi = if p.y > y_hi { p.y } else { y_hi };
-        // Insert p keeping the first n ordered (stable: equal points keep their order).
-        let mut i = n;
-        while i > 0 {
-            let (x, y) = (xs[(i - 1) & S], ys[(i - 1) & S]);
-            if !(p.x < x || (p.x == x && p.y < y)) {
-                break;
-            }
-            xs[i & S] = x;
-            ys[i & S] = y;
-            i -= 1;
-        }
-        xs[i & S] = p.x;
-        ys[i & S] = p.y;
-        n += 1;
+    let mut s = [Vector2::zeros(); SMALL];
+    let (n, y_lo, y_hi, finite) = sort(points, &mut s);
+    if n == 0 {
+        return Err(ZmpError::DegenerateGeometry);
+    }
+    if !finite {
+        return Err(ZmpError::NonFinite { what: "points" });
     }
     // The same tolerance as `check`: the bounding box is x from the first to the last
-    // sorted point, y from y_lo to y_hi.
-    let (Some(x_lo), Some(x_hi)) = (xs.first(), n.checked_sub(1).map(|i| xs[i & S])) else {
-        return Err(ZmpError::DegenerateGeometry);
-    };
+    // sorted point, y from y_lo to y_hi. (Fewer than 2 distinct points fail here.)
+    let (x_lo, x_hi) = (s[0].x, s[(n - 1) & MASK].x);
     let tol = tolerance((x_hi - x_lo) * (x_hi - x_lo) + (y_hi - y_lo) * (y_hi - y_lo))?;
-    // Lower chain then upper chain: at most 2n − 1 ≤ 31 entries.
-    let mut cx = [0.0; 2 * SMALL];
-    let mut cy = [0.0; 2 * SMALL];
-    let mut k = 0usize;
-    // The two top entries of the chain, kept in registers: a = chain[k − 2],
-    // b = chain[k − 1] (meaningless while k is smaller).
-    let (mut ax, mut ay, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0);
-    let mut add = |k: &mut usize, floor: usize, px: f64, py: f64| {
-        while *k >= floor + 2 {
-            // orient(a, b, p), as in `polygon::orient`.
-            if (bx - ax) * (py - ay) - (by - ay) * (px - ax) > tol.area {
-                break;
-            }
-            *k -= 1;
-            (bx, by) = (ax, ay);
-            let below = (*k).wrapping_sub(2) & C;
-            (ax, ay) = (cx[below], cy[below]);
+    let (slots, len) = poly.slots();
+    let lower = if n <= N {
+        lower_chain(&s, n, tol.area, slots)
+    } else {
+        let mut spare = [Vector2::zeros(); SMALL];
+        let k = lower_chain(&s, n, tol.area, &mut spare);
+        for (slot, v) in slots.iter_mut().zip(spare.iter().take(k)) {
+            *slot = *v;
         }
-        cx[*k & C] = px;
-        cy[*k & C] = py;
-        *k += 1;
-        (ax, ay, bx, by) = (bx, by, px, py);
+        if k > N {
+            *len = N;
+            return Err(ZmpError::TooManyVertices { capacity: N });
+        }
+        k
     };
-    for i in 0..n {
-        add(&mut k, 0, xs[i & S], ys[i & S]);
+    let upper = upper_chain(&mut s, n, tol.area);
+    // The vertices: the lower chain, then the upper chain between its first entry (the
+    // lower chain's last) and its last (the first sorted point again).
+    let mut k = lower;
+    for j in 1..upper.saturating_sub(1) {
+        let Some(slot) = slots.get_mut(k) else {
+            *len = N;
+            return Err(ZmpError::TooManyVertices { capacity: N });
+        };
+        *slot = s[n.wrapping_sub(1 + j) & MASK];
+        k += 1;
     }
-    // The upper chain may not pop into the lower one: it starts from its last point.
-    let floor = k.saturating_sub(1);
-    for i in (0..n.saturating_sub(1)).rev() {
-        add(&mut k, floor, xs[i & S], ys[i & S]);
-    }
-    // The last entry is the first point again.
-    poly.clear();
-    for i in 0..k.saturating_sub(1) {
-        poly.push(Vector2::new(cx[i & C], cy[i & C]))?;
-    }
+    *len = k;
     Ok(tol)
 }
 
+/// Index mask of the [`SMALL`]-point buffers (a power of two).
+const MASK: usize = SMALL - 1;
+
+/// Stable insertion sort of the first [`SMALL`] `points` by (x, y) into `s`; returns
+/// how many, the least and greatest y, and whether every coordinate is finite (the
+/// order of non-finite points is meaningless, but in bounds).
+fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> (usize, f64, f64, bool) {
+    let mut n = 0usize;
+    // ±0 while every coordinate is finite: x·0 is NaN for NaN and ±∞.
+    let mut probe = 0.0;
+    let (mut y_lo, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    // The greatest point so far (s[n − 1]), in registers: on nearly sorted input most
+    // points go after it without a load.
+    let mut last = Vector2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in points.iter().take(SMALL) {
+        probe += p.x * 0.0 + p.y * 0.0;
+        y_lo = if p.y < y_lo { p.y } else { y_lo };
+        y_hi = if p.y > y_hi { p.y } else { y_hi };
+        let mut i = n;
+        if before(p, &last) {
+            // (Never for the first point: nothing is before (−∞, −∞).) Shift the greater
+            // ones up; equal points keep their order.
+            s[i & MASK] = last;
+            i = i.wrapping_sub(1);
+            while i > 0 {
+                let q = s[(i - 1) & MASK];
+                if !before(p, &q) {
+                    break;
+                }
+                s[i & MASK] = q;
+                i -= 1;
+            }
+        } else {
+            last = *p;
+        }
+        s[i & MASK] = *p;
+        n += 1;
+    }
+    (n, y_lo, y_hi, probe == 0.0)
+}
+
+/// `orient(a, b, p) > area`: a strict left turn (as `polygon::orient`).
+#[inline(always)]
+fn left_turn(a: &Vector2<f64>, b: &Vector2<f64>, p: &Vector2<f64>, area: f64) -> bool {
+    (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > area
+}
+
+/// The lower chain of the sorted `s[..n]` into `out` (at least `n` long); returns its
+/// length.
+fn lower_chain(s: &[Vector2<f64>; SMALL], n: usize, area: f64, out: &mut [Vector2<f64>]) -> usize {
+    let mut k = 0usize;
+    // a = out[k − 2], b = out[k − 1] (meaningless while k is smaller).
+    let (mut a, mut b) = (s[0], s[0]);
+    for p in s.iter().take(n) {
+        while k >= 2 {
+            if left_turn(&a, &b, p, area) {
+                break;
+            }
+            k -= 1;
+            b = a;
+            a = out.get(k.wrapping_sub(2)).copied().unwrap_or(a);
+        }
+        if let Some(slot) = out.get_mut(k) {
+            *slot = *p;
+        }
+        k += 1;
+        (a, b) = (b, *p);
+    }
+    k
+}
+
+/// The upper chain of the sorted `s[..n]` (n ≥ 1), from the last point back to the first,
+/// in place: entry m at `s[n − 1 − m]`; returns its length. Reading point i, the chain
+/// has at most n − 1 − i entries, so its next one goes to index i or above, over points
+/// already read.
+fn upper_chain(s: &mut [Vector2<f64>; SMALL], n: usize, area: f64) -> usize {
+    let mut u = 1usize;
+    let (mut a, mut b) = (s[n.wrapping_sub(1) & MASK], s[n.wrapping_sub(1) & MASK]);
+    for i in (0..n.saturating_sub(1)).rev() {
+        let p = s[i & MASK];
+        while u >= 2 {
+            if left_turn(&a, &b, &p, area) {
+                break;
+            }
+            u -= 1;
+            b = a;
+            // Entry u − 2 (meaningless once u = 1: not read before it is replaced).
+            a = s[(n + 1 - u) & MASK];
+        }
+        s[n.wrapping_sub(1 + u) & MASK] = p;
+        u += 1;
+        (a, b) = (b, p);
+    }
+    u
+}
+
 /// The hull of points given in strictly convex counter-clockwise order, without sorting:
-/// pushes them into `poly` (emptied first) from the lowest-x (then lowest-y) one, as
-/// [`monotone_chain`] would, and returns the same tolerance; `None` (nothing pushed) when
-/// the order is not confirmed: fewer than 3 or more than `N` points, a non-finite one,
-/// or a turn `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` anywhere around the polygon.
+/// writes them into `poly` from the lowest-x (then lowest-y) one, as [`monotone_chain`]
+/// would, and returns the same tolerance; `None` (no vertices set) when the order is
+/// not confirmed: fewer than 3 or more than `N` points, a non-finite one, or a turn
+/// `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` anywhere around the polygon.
 ///
 /// Why the vertices are then the chain's: the computed orient of any three of these
 /// points is within 8ε·L² of the exact value (differences of floats are correctly
@@ -189,19 +261,20 @@ pub(crate) fn convex_ccw<const N: usize>(
     // The chain's tolerance: x from the first to the last sorted point, y from its
     // extremes, in the same expression.
     let tol = tolerance((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y)).ok()?;
-    // Counter-clockwise from the first sorted point.
+    // Counter-clockwise from the first sorted point, straight into the vertex slots
+    // (the count is set only once the order is confirmed).
     let (head, tail) = points.split_at_checked(start)?;
-    let ccw = || tail.iter().chain(head);
+    let (slots, len) = poly.slots();
+    for (slot, p) in slots.iter_mut().zip(tail.iter().chain(head)) {
+        *slot = *p;
+    }
+    let v = slots.get(..n)?;
     // Left turns all round, and (x, y) rising from the first sorted point to the last
     // and falling back: a simple convex polygon turning once (left turns alone allow a
     // star that winds twice).
-    let wrap = |i: usize| if i >= n { i - n } else { i };
-    let (mut a, mut b) = (
-        *points.get(wrap(start + n - 2))?,
-        *points.get(wrap(start + n - 1))?,
-    );
+    let (mut a, mut b) = (*v.get(n - 2)?, *v.get(n - 1)?);
     let mut rising = true;
-    for (k, c) in ccw().enumerate() {
+    for (k, c) in v.iter().enumerate() {
         if orient(&a, &b, c) <= 2.0 * tol.area {
             return None;
         }
@@ -220,10 +293,7 @@ pub(crate) fn convex_ccw<const N: usize>(
         }
         (a, b) = (b, *c);
     }
-    poly.clear();
-    for p in ccw() {
-        poly.push(*p).ok()?;
-    }
+    *len = n;
     Some(tol)
 }
 

@@ -18,12 +18,20 @@ use crate::math;
 /// once at construction (no square root), so [`ConvexPolygon::signed_distance`] is
 /// products and one square root. Serialised as its vertices only (the edges are rebuilt on
 /// deserialising); equal when the vertices are.
+///
+/// The storage is plain arrays with counts (the hull writes its vertices straight into
+/// them, one bounds test per write, no `Result` per push); slots past the counts are
+/// stale and never read.
 #[derive(Clone, Serialize, Deserialize)]
 #[serde(from = "Vertices<N>", into = "Vertices<N>")]
 pub struct ConvexPolygon<const N: usize> {
-    vertices: HVec<Vector2<f64>, N>,
+    vertices: [Vector2<f64>; N],
+    /// How many of `vertices` are the polygon's (at most `N`).
+    len: usize,
     /// The edges of non-zero length (any order: the queries take minima).
-    edges: HVec<Edge, N>,
+    edges: [Edge; N],
+    /// How many of `edges` are cached (at most `len`).
+    edge_count: usize,
 }
 
 /// One edge `start → start + along`, with what the distance queries need.
@@ -38,6 +46,15 @@ struct Edge {
     inv_len2: f64,
 }
 
+impl Edge {
+    /// A placeholder for unused slots.
+    const NONE: Self = Self {
+        start: Vector2::new(0.0, 0.0),
+        along: Vector2::new(0.0, 0.0),
+        inv_len2: 0.0,
+    };
+}
+
 /// The serialised form of a [`ConvexPolygon`]: its vertices.
 #[derive(Serialize, Deserialize)]
 #[serde(rename = "ConvexPolygon")]
@@ -47,10 +64,11 @@ struct Vertices<const N: usize> {
 
 impl<const N: usize> From<Vertices<N>> for ConvexPolygon<N> {
     fn from(v: Vertices<N>) -> Self {
-        let mut p = Self {
-            vertices: v.vertices,
-            edges: HVec::new(),
-        };
+        let mut p = Self::empty();
+        for (slot, x) in p.vertices.iter_mut().zip(&v.vertices) {
+            *slot = *x;
+        }
+        p.len = v.vertices.len();
         let _ = p.cache_edges();
         p
     }
@@ -59,7 +77,8 @@ impl<const N: usize> From<Vertices<N>> for ConvexPolygon<N> {
 impl<const N: usize> From<ConvexPolygon<N>> for Vertices<N> {
     fn from(p: ConvexPolygon<N>) -> Self {
         Self {
-            vertices: p.vertices,
+            // At most N vertices: always fits.
+            vertices: HVec::from_slice(p.vertices()).unwrap_or_default(),
         }
     }
 }
@@ -103,8 +122,10 @@ impl<const N: usize> ConvexPolygon<N> {
     /// No vertices (not a polygon: a buffer for [`ConvexPolygon::update_hull`]).
     fn empty() -> Self {
         Self {
-            vertices: HVec::new(),
-            edges: HVec::new(),
+            vertices: [Vector2::zeros(); N],
+            len: 0,
+            edges: [Edge::NONE; N],
+            edge_count: 0,
         }
     }
 
@@ -150,22 +171,32 @@ impl<const N: usize> ConvexPolygon<N> {
 
     /// Forgets the vertices.
     pub(crate) fn clear(&mut self) {
-        self.vertices.clear();
-        self.edges.clear();
+        self.len = 0;
+        self.edge_count = 0;
     }
 
     /// Appends a vertex. Errors: `TooManyVertices` beyond `N`.
     pub(crate) fn push(&mut self, v: Vector2<f64>) -> Result<(), ZmpError> {
-        self.vertices
-            .push(v)
-            .map_err(|_| ZmpError::TooManyVertices { capacity: N })
+        let slot = self
+            .vertices
+            .get_mut(self.len)
+            .ok_or(ZmpError::TooManyVertices { capacity: N })?;
+        *slot = v;
+        self.len += 1;
+        Ok(())
+    }
+
+    /// The vertex slots and the vertex count, for a hull that writes its vertices in
+    /// place (it keeps `len <= N` and the first `len` slots its vertices).
+    pub(crate) fn slots(&mut self) -> (&mut [Vector2<f64>; N], &mut usize) {
+        (&mut self.vertices, &mut self.len)
     }
 
     /// Caches the edges, then checks that the vertices span an area (at least 3,
     /// area > `tol.area`); empties the polygon when not.
     pub(crate) fn close_checked(&mut self, tol: Tolerance) -> Result<(), ZmpError> {
         let twice_area = self.cache_edges();
-        if self.vertices.len() >= 3 && twice_area > 2.0 * tol.area {
+        if self.len >= 3 && twice_area > 2.0 * tol.area {
             Ok(())
         } else {
             self.clear();
@@ -175,41 +206,48 @@ impl<const N: usize> ConvexPolygon<N> {
 
     /// Edge vectors and their inverse squared lengths of the vertices as they are
     /// (edges of zero length left out); returns twice the signed area (shoelace, m²)
-    /// on the way.
+    /// on the way, summed from the closing edge (last → first) on.
     fn cache_edges(&mut self) -> f64 {
-        self.edges.clear();
-        let v = &self.vertices;
+        let Some(v) = self.vertices.get(..self.len) else {
+            self.edge_count = 0;
+            return 0.0;
+        };
         let Some(mut a) = v.last().copied() else {
+            self.edge_count = 0;
             return 0.0;
         };
         let mut twice_area = 0.0;
+        // Every edge is written to the next free slot, which is kept only when the edge
+        // has a length (no branch): one edge per vertex at most, so the slot exists.
+        let mut m = 0;
         for &b in v {
             twice_area += a.x * b.y - b.x * a.y;
             let along = b - a;
             let len2 = along.norm_squared();
             // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
             let inv_len2 = 1.0 / len2;
-            if len2 > 0.0 && inv_len2 < f64::INFINITY {
-                // One edge per vertex at most: cannot exceed N.
-                let _ = self.edges.push(Edge {
+            if let Some(slot) = self.edges.get_mut(m) {
+                *slot = Edge {
                     start: a,
                     along,
                     inv_len2,
-                });
+                };
             }
+            m += usize::from(len2 > 0.0 && inv_len2 < f64::INFINITY);
             a = b;
         }
+        self.edge_count = m;
         twice_area
     }
 
     /// Vertices, counter-clockwise, metres.
     #[must_use]
     pub fn vertices(&self) -> &[Vector2<f64>] {
-        &self.vertices
+        self.vertices.get(..self.len).unwrap_or(&[])
     }
 
     fn cached_edges(&self) -> &[Edge] {
-        &self.edges
+        self.edges.get(..self.edge_count).unwrap_or(&[])
     }
 
     /// Edges as `(start, end)` pairs, counter-clockwise, the last closing the polygon.
@@ -273,7 +311,7 @@ impl<const N: usize> ConvexPolygon<N> {
         }
         let mut out = [f64::NAN; M];
         for (((o, p), mc), ml) in out.iter_mut().zip(points).zip(min_cross).zip(min_line2) {
-            if !(p.x.is_finite() && p.y.is_finite()) || self.edges.is_empty() {
+            if !(p.x.is_finite() && p.y.is_finite()) || self.edge_count == 0 {
                 continue;
             }
             *o = if mc >= 0.0 {
@@ -309,7 +347,7 @@ impl<const N: usize> ConvexPolygon<N> {
     #[must_use]
     pub fn transformed(&self, iso: &Isometry2<f64>) -> Self {
         let mut moved = self.clone();
-        for v in moved.vertices.iter_mut() {
+        for v in moved.vertices.iter_mut().take(moved.len) {
             *v = (iso * Point2::from(*v)).coords;
         }
         let _ = moved.cache_edges();
@@ -319,7 +357,7 @@ impl<const N: usize> ConvexPolygon<N> {
     /// Half-planes `n·p ≤ d` (outward unit normal `n`, offset `d`, m) whose intersection
     /// is the polygon; written into `out`, returns how many.
     pub fn half_planes(&self, out: &mut [(Vector2<f64>, f64)]) -> Result<usize, ZmpError> {
-        let n = self.vertices.len();
+        let n = self.len;
         if out.len() < n {
             return Err(ZmpError::BufferTooSmall {
                 needed: n,

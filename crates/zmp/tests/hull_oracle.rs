@@ -1,0 +1,263 @@
+//! The single-pass hull (`update_hull`, `update_hull_ccw`) against the code it replaced
+//! (`tests/oracle/`, kept verbatim): the same vertices to the bit, the same `Result`, and
+//! the same edge cache, seen through the signed distances of random points (to the bit),
+//! after success and after every error. Inputs: random point sets of 0–16 points with
+//! duplicates, ±0, collinear runs, NaN/∞, huge offsets with mm features; two rectangles;
+//! two 5-point feet; one rectangle counter-clockwise (the `update_hull_ccw` case).
+
+mod oracle;
+
+use nalgebra::Vector2;
+use oracle::polygon::ConvexPolygon as Old;
+use poise_zmp::ConvexPolygon;
+use proptest::prelude::*;
+
+/// Everything observable of a rebuilt polygon: the `Result` (as text), the vertices
+/// and the signed distances of `probes`, all as bits.
+type Seen = (Result<(), String>, Vec<[u64; 2]>, Vec<u64>);
+
+fn bits(v: &[Vector2<f64>]) -> Vec<[u64; 2]> {
+    v.iter().map(|p| [p.x.to_bits(), p.y.to_bits()]).collect()
+}
+
+/// Distances one at a time and four in one pass (the assessor's way), as bits.
+fn distances(
+    one: impl Fn(&Vector2<f64>) -> f64,
+    four: [f64; 4],
+    probes: &[Vector2<f64>],
+) -> Vec<u64> {
+    probes
+        .iter()
+        .map(|p| one(p).to_bits())
+        .chain(four.iter().map(|d| d.to_bits()))
+        .collect()
+}
+
+fn four(probes: &[Vector2<f64>]) -> [Vector2<f64>; 4] {
+    core::array::from_fn(|i| probes.get(i).copied().unwrap_or_else(Vector2::zeros))
+}
+
+/// The new code and the oracle on `pts`, each into a polygon that held `before` first
+/// (stale slots must not leak), general hull or the counter-clockwise short cut.
+fn both<const N: usize>(
+    pts: &[Vector2<f64>],
+    before: &[Vector2<f64>],
+    probes: &[Vector2<f64>],
+    ccw: bool,
+) -> (Seen, Seen) {
+    let q = four(probes);
+    let mut new = ConvexPolygon::<N>::default();
+    let _ = new.update_hull(before);
+    let r = if ccw {
+        new.update_hull_ccw(pts)
+    } else {
+        new.update_hull(pts)
+    };
+    let seen_new = (
+        r.map_err(|e| e.to_string()),
+        bits(new.vertices()),
+        distances(|p| new.signed_distance(p), new.signed_distances(&q), probes),
+    );
+    let mut old = Old::<N>::default();
+    let _ = old.update_hull(before);
+    let r = if ccw {
+        old.update_hull_ccw(pts)
+    } else {
+        old.update_hull(pts)
+    };
+    let seen_old = (
+        r.map_err(|e| e.to_string()),
+        bits(old.vertices()),
+        distances(|p| old.signed_distance(p), old.signed_distances(&q), probes),
+    );
+    (seen_new, seen_old)
+}
+
+/// Both capacities the workspace uses at the small end and the support polygon's 12,
+/// general hull and short cut.
+fn check_all(
+    pts: &[Vector2<f64>],
+    before: &[Vector2<f64>],
+    probes: &[Vector2<f64>],
+) -> Result<(), TestCaseError> {
+    for ccw in [false, true] {
+        let (a, b) = both::<12>(pts, before, probes, ccw);
+        prop_assert_eq!(a, b, "N = 12, ccw = {}", ccw);
+        let (a, b) = both::<4>(pts, before, probes, ccw);
+        prop_assert_eq!(a, b, "N = 4, ccw = {}", ccw);
+        let (a, b) = both::<16>(pts, before, probes, ccw);
+        prop_assert_eq!(a, b, "N = 16, ccw = {}", ccw);
+    }
+    Ok(())
+}
+
+/// One coordinate: mostly ordinary, sometimes a special value, on a small grid (so that
+/// duplicates and collinear runs are common), or a mm feature on a huge offset.
+fn coord() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -1.0..1.0f64,
+        3 => (-3i32..=3).prop_map(|k| f64::from(k) * 0.25),
+        1 => prop_oneof![Just(0.0), Just(-0.0), Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY), Just(1e-310), Just(f64::MAX)],
+        2 => (-1e-3..1e-3f64).prop_map(|d| 1e6 + d),
+    ]
+}
+
+fn point() -> impl Strategy<Value = Vector2<f64>> {
+    (coord(), coord()).prop_map(|(x, y)| Vector2::new(x, y))
+}
+
+/// 0–16 points; a few runs on one line (x = t, y = 2t + c) mixed in.
+fn point_set() -> impl Strategy<Value = Vec<Vector2<f64>>> {
+    (
+        proptest::collection::vec(point(), 0..=16),
+        proptest::collection::vec(-1.0..1.0f64, 0..6),
+        -1.0..1.0f64,
+        any::<bool>(),
+    )
+        .prop_map(|(mut v, run, c, offset)| {
+            let o = if offset { 1e6 } else { 0.0 };
+            for t in run {
+                if v.len() < 16 {
+                    v.push(Vector2::new(o + t * 1e-3, o + 2.0 * t * 1e-3 + c * 1e-3));
+                }
+            }
+            v
+        })
+}
+
+fn probes() -> impl Strategy<Value = Vec<Vector2<f64>>> {
+    proptest::collection::vec((-1.5..1.5f64, -1.5..1.5f64), 1..6)
+        .prop_map(|v| v.into_iter().map(|(x, y)| Vector2::new(x, y)).collect())
+}
+
+/// Probes about `centre` at the scale of the input (so huge offsets are probed too).
+fn around(probes: &[Vector2<f64>], pts: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+    let c = pts
+        .iter()
+        .find(|p| p.x.is_finite() && p.y.is_finite())
+        .copied()
+        .unwrap_or_else(Vector2::zeros);
+    probes
+        .iter()
+        .map(|p| c + p * 0.3)
+        .chain(probes.iter().copied())
+        .collect()
+}
+
+/// A rectangle's corners (back left, back right, front left, front right), as the facade
+/// gives them for a foot without markers.
+fn rectangle(c: Vector2<f64>, yaw: f64, back: f64, front: f64, half_w: f64) -> [Vector2<f64>; 4] {
+    let axis = Vector2::new(yaw.cos(), yaw.sin());
+    let lat = Vector2::new(-axis.y, axis.x);
+    let (b, f) = (c - axis * back, c + axis * front);
+    [
+        b + lat * half_w,
+        b - lat * half_w,
+        f + lat * half_w,
+        f - lat * half_w,
+    ]
+}
+
+/// A foot with markers: heel ± 0.3 width, MT1, MT5, toe (heel to toe, as the facade).
+fn foot(h: Vector2<f64>, yaw: f64, len: f64, w: f64, m1: f64, m5: f64) -> [Vector2<f64>; 5] {
+    let axis = Vector2::new(yaw.cos(), yaw.sin());
+    let lat = Vector2::new(-axis.y, axis.x);
+    [
+        h + lat * (0.3 * w),
+        h - lat * (0.3 * w),
+        h + axis * (m1 * len) + lat * (0.45 * w),
+        h + axis * (m5 * len) - lat * (0.45 * w),
+        h + axis * len,
+    ]
+}
+
+fn pose() -> impl Strategy<Value = (Vector2<f64>, f64)> {
+    (
+        prop_oneof![Just(0.0), Just(1e3), Just(1e6)],
+        -1.0..1.0f64,
+        -1.0..1.0f64,
+        -3.2..3.2f64,
+    )
+        .prop_map(|(o, x, y, yaw)| (Vector2::new(o + x, o + y), yaw))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    #[test]
+    fn random_point_sets_match_the_oracle(pts in point_set(), before in point_set(), pr in probes()) {
+        check_all(&pts, &before, &around(&pr, &pts))?;
+    }
+
+    #[test]
+    fn two_rectangles_match_the_oracle(
+        (c1, y1) in pose(), d in (-0.6..0.6f64, -0.4..0.4f64), y2 in -3.2..3.2f64,
+        dims in (0.0..0.1f64, 0.0..0.2f64, 0.0..0.06f64), one in any::<bool>(), pr in probes(),
+    ) {
+        let (back, front, hw) = dims;
+        let a = rectangle(c1, y1, back, front, hw);
+        let b = rectangle(c1 + Vector2::new(d.0, d.1), y2, back, front, hw);
+        let pts: Vec<_> = if one { a.to_vec() } else { a.iter().chain(&b).copied().collect() };
+        // The facade's counter-clockwise order for one rectangle, too.
+        let ccw = [a[1], a[3], a[2], a[0]];
+        check_all(&pts, &[], &around(&pr, &pts))?;
+        check_all(&ccw, &b, &around(&pr, &ccw))?;
+    }
+
+    #[test]
+    fn two_feet_match_the_oracle(
+        (h1, y1) in pose(), d in (-0.8..0.8f64, -0.4..0.4f64), y2 in -0.5..0.5f64,
+        shape in (0.0..0.3f64, 0.0..0.12f64, 0.5..0.9f64, 0.4..0.8f64), one in any::<bool>(),
+        pr in probes(),
+    ) {
+        let (len, w, m1, m5) = shape;
+        let a = foot(h1, y1, len, w, m1, m5);
+        let b = foot(h1 + Vector2::new(d.0, d.1), y1 + y2, len, w, m1, m5);
+        let pts: Vec<_> = if one { a.to_vec() } else { a.iter().chain(&b).copied().collect() };
+        check_all(&pts, &a, &around(&pr, &pts))?;
+    }
+}
+
+/// Hand-picked edge cases: ±0 duplicates (equal under `==`, different bits: the stable
+/// sort decides which is kept), everything on one point, more hull vertices than slots.
+#[test]
+fn corner_cases_match_the_oracle() {
+    let z = Vector2::new(0.0, 0.0);
+    let nz = Vector2::new(-0.0, -0.0);
+    let cases: Vec<Vec<Vector2<f64>>> = vec![
+        vec![],
+        vec![z],
+        vec![z, nz],
+        vec![nz, Vector2::new(1.0, 0.0), z, Vector2::new(0.0, 1.0)],
+        vec![
+            z,
+            Vector2::new(1.0, 0.0),
+            nz,
+            Vector2::new(0.0, 1.0),
+            Vector2::new(-0.0, 1.0),
+        ],
+        (0..16)
+            .map(|k| Vector2::new(f64::from(k).cos(), f64::from(k).sin()))
+            .collect(),
+        (0..16)
+            .map(|k| Vector2::new(f64::from(k), f64::from(k * k)))
+            .collect(),
+        (0..16)
+            .map(|k| Vector2::new(f64::from(-k), f64::from(k * k)))
+            .collect(),
+        vec![
+            Vector2::new(f64::MAX, 0.0),
+            Vector2::new(-f64::MAX, 0.0),
+            Vector2::new(0.0, 1.0),
+        ],
+    ];
+    let probes = [
+        Vector2::new(0.1, 0.2),
+        Vector2::new(-3.0, 0.5),
+        Vector2::new(f64::NAN, 0.0),
+    ];
+    for pts in &cases {
+        check_all(pts, &cases[5], &probes).unwrap();
+        check_all(pts, &[], &probes).unwrap();
+    }
+}
