@@ -55,9 +55,17 @@ pub fn bos_outline(frame: &SaddleFrame, bos: &BaseOfSupport, out: &mut Vec<Vecto
         } else {
             (0.0, core::f64::consts::PI)
         };
-        for k in 0..=ARC_POINTS {
-            let a = a0 + (a1 - a0) * k as f64 / ARC_POINTS as f64;
-            push(sign * r * a.cos(), sign * r * a.sin());
+        // Equal steps by rotation: two sines and cosines per arc instead of one per
+        // point (the points drift from the exact angles by ~1e-16·k, far below the
+        // 0.1 mm the scene rounds to).
+        let (step_sin, step_cos) = ((a1 - a0) / ARC_POINTS as f64).sin_cos();
+        let (mut sin, mut cos) = a0.sin_cos();
+        for _ in 0..=ARC_POINTS {
+            push(sign * r * cos, sign * r * sin);
+            (cos, sin) = (
+                cos * step_cos - sin * step_sin,
+                sin * step_cos + cos * step_sin,
+            );
         }
         if r > dh {
             push(-sign * dh, 0.0);

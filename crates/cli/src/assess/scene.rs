@@ -106,7 +106,24 @@ struct Xyz {
 /// A scene coordinate rounded to 0.1 mm: the scene is for the eye (the verdict keeps
 /// full precision), and short numbers halve the JSON a scene update costs.
 fn r4(x: f64) -> f64 {
-    (x * 1e4).round() / 1e4
+    round(x * 1e4) / 1e4
+}
+
+/// `f64::round` (half away from zero) without its library call, which x86-64's baseline
+/// (no SSE4.1 rounding instruction) makes: the same value for every input.
+fn round(t: f64) -> f64 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let a = t.abs();
+    if !(a < TWO_52) {
+        return t.round(); // already an integer, ∞ or NaN
+    }
+    // To the nearest integer, ties to even (the ulp is 1 in [2⁵², 2⁵³)), then a tie that
+    // went down to even goes up instead; `a − r` is exact (Sterbenz).
+    let mut r = (a + TWO_52) - TWO_52;
+    if a - r >= 0.5 {
+        r += 1.0;
+    }
+    r.copysign(t)
 }
 
 impl Xyz {

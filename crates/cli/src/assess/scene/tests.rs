@@ -210,6 +210,13 @@ proptest::proptest! {
     }
 
     #[test]
+    fn round_is_f64_round(bits in proptest::num::u64::ANY, small in -1e6..1e6f64) {
+        for t in [f64::from_bits(bits), small, small.trunc() + 0.5, small.trunc() - 0.5] {
+            proptest::prop_assert_eq!(super::round(t).to_bits(), t.round().to_bits(), "{:e}", t);
+        }
+    }
+
+    #[test]
     fn any_number_is_serde_json_text(bits in proptest::num::u64::ANY) {
         let x = f64::from_bits(bits);
         let want = if x.is_finite() { serde_json::to_string(&x).expect("finite") } else { "null".into() };
