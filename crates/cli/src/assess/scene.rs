@@ -114,7 +114,7 @@ fn r4(x: f64) -> f64 {
 fn round(t: f64) -> f64 {
     const TWO_52: f64 = 4_503_599_627_370_496.0;
     let a = t.abs();
-    if !(a < TWO_52) {
+    if a >= TWO_52 || a.is_nan() {
         return t.round(); // already an integer, ∞ or NaN
     }
     // To the nearest integer, ties to even (the ulp is 1 in [2⁵², 2⁵³)), then a tie that
