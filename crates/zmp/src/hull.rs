@@ -90,9 +90,13 @@ pub(crate) fn monotone_chain<const N: usize>(
         return Err(ZmpError::NonFinite { what: "points" });
     }
     // The same tolerance as `check`: the bounding box is x from the first to the last
-    // sorted point, y from y_lo to y_hi. (Fewer than 2 distinct points fail here.)
+    // sorted point, y from y_lo to y_hi.
     let (x_lo, x_hi) = (s[0].x, s[(n - 1) & MASK].x);
     let tol = tolerance((x_hi - x_lo) * (x_hi - x_lo) + (y_hi - y_lo) * (y_hi - y_lo))?;
+    if n < 2 {
+        // Not reached: one point has no extent.
+        return Err(ZmpError::DegenerateGeometry);
+    }
     let (slots, len) = poly.slots();
     let lower = if n <= N {
         lower_chain(&s, n, tol.area, slots)
@@ -132,14 +136,18 @@ const MASK: usize = SMALL - 1;
 /// order of non-finite points is meaningless, but in bounds).
 fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> (usize, f64, f64, bool) {
     let mut n = 0usize;
-    // ±0 while every coordinate is finite: x·0 is NaN for NaN and ±∞.
-    let mut probe = 0.0;
+    // ±0 while every coordinate is finite: x − x is NaN for NaN and ±∞.
+    let mut probe = Vector2::new(0.0, 0.0);
     let (mut y_lo, mut y_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     // The greatest point so far (s[n − 1]), in registers: on nearly sorted input most
     // points go after it without a load.
     let mut last = Vector2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for p in points.iter().take(SMALL) {
-        probe += p.x * 0.0 + p.y * 0.0;
+    // (The caller gives at most SMALL points; a plain slice walk has no counter.)
+    for p in points.get(..SMALL).unwrap_or(points) {
+        #[allow(clippy::eq_op)] // x − x is the finiteness test
+        {
+            probe += p - p;
+        }
         y_lo = if p.y < y_lo { p.y } else { y_lo };
         y_hi = if p.y > y_hi { p.y } else { y_hi };
         let mut i = n;
@@ -162,7 +170,7 @@ fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> (usize, f64, 
         s[i & MASK] = *p;
         n += 1;
     }
-    (n, y_lo, y_hi, probe == 0.0)
+    (n, y_lo, y_hi, probe.x == 0.0 && probe.y == 0.0)
 }
 
 /// `orient(a, b, p) > area`: a strict left turn (as `polygon::orient`).
@@ -171,20 +179,24 @@ fn left_turn(a: &Vector2<f64>, b: &Vector2<f64>, p: &Vector2<f64>, area: f64) ->
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > area
 }
 
-/// The lower chain of the sorted `s[..n]` into `out` (at least `n` long); returns its
-/// length.
+/// The lower chain of the sorted `s[..n]` (n ≥ 2) into `out` (at least `n` long);
+/// returns its length. The first two points start it untested, as in the textbook loop
+/// (which tests only from two entries on), so the loop tests the length only on a pop.
 fn lower_chain(s: &[Vector2<f64>; SMALL], n: usize, area: f64, out: &mut [Vector2<f64>]) -> usize {
-    let mut k = 0usize;
-    // a = out[k − 2], b = out[k − 1] (meaningless while k is smaller).
-    let (mut a, mut b) = (s[0], s[0]);
-    for p in s.iter().take(n) {
-        while k >= 2 {
-            if left_turn(&a, &b, p, area) {
-                break;
-            }
+    let (mut a, mut b) = (s[0], s[1]);
+    for (slot, p) in out.iter_mut().zip([a, b]) {
+        *slot = p;
+    }
+    // a = out[k − 2], b = out[k − 1].
+    let mut k = 2usize;
+    for p in s.get(2..n).unwrap_or(&[]) {
+        while !left_turn(&a, &b, p, area) {
             k -= 1;
             b = a;
-            a = out.get(k.wrapping_sub(2)).copied().unwrap_or(a);
+            if k < 2 {
+                break;
+            }
+            a = out.get(k - 2).copied().unwrap_or(a);
         }
         if let Some(slot) = out.get_mut(k) {
             *slot = *p;
@@ -195,22 +207,23 @@ fn lower_chain(s: &[Vector2<f64>; SMALL], n: usize, area: f64, out: &mut [Vector
     k
 }
 
-/// The upper chain of the sorted `s[..n]` (n ≥ 1), from the last point back to the first,
+/// The upper chain of the sorted `s[..n]` (n ≥ 2), from the last point back to the first,
 /// in place: entry m at `s[n − 1 − m]`; returns its length. Reading point i, the chain
 /// has at most n − 1 − i entries, so its next one goes to index i or above, over points
-/// already read.
+/// already read. The last two points start it untested (they are entries 0 and 1 in
+/// place already).
 fn upper_chain(s: &mut [Vector2<f64>; SMALL], n: usize, area: f64) -> usize {
-    let mut u = 1usize;
-    let (mut a, mut b) = (s[n.wrapping_sub(1) & MASK], s[n.wrapping_sub(1) & MASK]);
-    for i in (0..n.saturating_sub(1)).rev() {
+    let mut u = 2usize;
+    let (mut a, mut b) = (s[n.wrapping_sub(1) & MASK], s[n.wrapping_sub(2) & MASK]);
+    for i in (0..n.saturating_sub(2)).rev() {
         let p = s[i & MASK];
-        while u >= 2 {
-            if left_turn(&a, &b, &p, area) {
-                break;
-            }
+        while !left_turn(&a, &b, &p, area) {
             u -= 1;
             b = a;
-            // Entry u − 2 (meaningless once u = 1: not read before it is replaced).
+            if u < 2 {
+                break;
+            }
+            // Entry u − 2.
             a = s[(n + 1 - u) & MASK];
         }
         s[n.wrapping_sub(1 + u) & MASK] = p;

@@ -225,6 +225,8 @@ impl<const N: usize> ConvexPolygon<N> {
             let along = b - a;
             let len2 = along.norm_squared();
             // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
+            // (`inv_len2 < ∞` alone is `len2 > 0 && inv_len2 < ∞`: a sum of squares is
+            // +0 or more, or NaN, whose inverse is NaN.)
             let inv_len2 = 1.0 / len2;
             if let Some(slot) = self.edges.get_mut(m) {
                 *slot = Edge {
@@ -233,7 +235,7 @@ impl<const N: usize> ConvexPolygon<N> {
                     inv_len2,
                 };
             }
-            m += usize::from(len2 > 0.0 && inv_len2 < f64::INFINITY);
+            m += usize::from(inv_len2 < f64::INFINITY);
             a = b;
         }
         self.edge_count = m;

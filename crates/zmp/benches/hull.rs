@@ -1,0 +1,123 @@
+//! The support-polygon hull per sample (issues 6 and 7): `update_hull` of two feet with
+//! markers (10 points) and one (5), `update_hull` of two marker-less rectangles (8) and
+//! `update_hull_ccw` of one (4), each over 64 walking poses, and the signed distances
+//! of three points in one pass. The code before the single-pass rewrite
+//! (`tests/oracle/`) runs beside it as `old_*`, for an A/B in the same minute.
+#![allow(missing_docs)]
+
+#[path = "../tests/oracle/mod.rs"]
+mod oracle;
+
+use core::hint::black_box;
+use core::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
+use poise_zmp::ConvexPolygon;
+
+/// Heel ± 0.3·width, MT1, MT5, toe of a 0.26 m × 0.1 m foot at `h`, heading `yaw` (rad).
+fn foot(h: Vector2<f64>, yaw: f64) -> [Vector2<f64>; 5] {
+    let axis = Vector2::new(yaw.cos(), yaw.sin());
+    let lat = Vector2::new(-axis.y, axis.x);
+    [
+        h + lat * 0.03,
+        h - lat * 0.03,
+        h + axis * 0.19 + lat * 0.045,
+        h + axis * 0.17 - lat * 0.045,
+        h + axis * 0.26,
+    ]
+}
+
+/// Corners (back left, back right, front left, front right) of the rectangle about `c`.
+fn rectangle(c: Vector2<f64>, yaw: f64) -> [Vector2<f64>; 4] {
+    let axis = Vector2::new(yaw.cos(), yaw.sin());
+    let lat = Vector2::new(-axis.y, axis.x);
+    let (b, f) = (c - axis * 0.06, c + axis * 0.14);
+    [
+        b + lat * 0.05,
+        b - lat * 0.05,
+        f + lat * 0.05,
+        f - lat * 0.05,
+    ]
+}
+
+/// 64 double-support poses: feet 0.2 m apart, one up to 0.6 m ahead, slight yaws,
+/// on a treadmill-like offset.
+fn poses() -> Vec<(Vector2<f64>, Vector2<f64>, f64, f64)> {
+    (0..64)
+        .map(|k| {
+            let t = f64::from(k) / 64.0;
+            let o = Vector2::new(0.4, 0.7);
+            let ahead = 0.6 * (t * core::f64::consts::TAU).sin();
+            let (yl, yr) = (0.1 * (3.0 * t).sin(), -0.08 * (5.0 * t).cos());
+            (o, o + Vector2::new(ahead, -0.2), yl, yr)
+        })
+        .collect()
+}
+
+fn bench_hull(c: &mut Criterion) {
+    let poses = poses();
+    let two_feet: Vec<Vec<Vector2<f64>>> = poses
+        .iter()
+        .map(|&(l, r, yl, yr)| foot(l, yl).iter().chain(&foot(r, yr)).copied().collect())
+        .collect();
+    let one_foot: Vec<[Vector2<f64>; 5]> = poses.iter().map(|&(l, _, yl, _)| foot(l, yl)).collect();
+    let two_rects: Vec<Vec<Vector2<f64>>> = poses
+        .iter()
+        .map(|&(l, r, yl, yr)| {
+            rectangle(l, yl)
+                .iter()
+                .chain(&rectangle(r, yr))
+                .copied()
+                .collect()
+        })
+        .collect();
+    let one_rect_ccw: Vec<[Vector2<f64>; 4]> = poses
+        .iter()
+        .map(|&(l, _, yl, _)| {
+            let [bl, br, fl, fr] = rectangle(l, yl);
+            [br, fr, fl, bl]
+        })
+        .collect();
+    let mut g = c.benchmark_group("hull");
+    let mut poly = ConvexPolygon::<12>::default();
+    let mut old = oracle::polygon::ConvexPolygon::<12>::default();
+    let mut i = 0usize;
+    macro_rules! both {
+        ($name:literal, $set:expr, $method:ident) => {
+            g.bench_function($name, |b| {
+                b.iter(|| {
+                    i = (i + 1) % 64;
+                    black_box(poly.$method(black_box(&$set[i])))
+                })
+            });
+            g.bench_function(concat!("old_", $name), |b| {
+                b.iter(|| {
+                    i = (i + 1) % 64;
+                    black_box(old.$method(black_box(&$set[i])))
+                })
+            });
+        };
+    }
+    both!("update_hull_two_feet_10", two_feet, update_hull);
+    both!("update_hull_one_foot_5", one_foot, update_hull);
+    both!("update_hull_two_rectangles_8", two_rects, update_hull);
+    both!("update_hull_ccw_rectangle_4", one_rect_ccw, update_hull_ccw);
+    let _ = poly.update_hull(&two_feet[5]);
+    let q = [
+        Vector2::new(0.5, 0.6),
+        Vector2::new(0.7, 0.6),
+        Vector2::new(0.45, 0.72),
+    ];
+    g.bench_function("signed_distances_3", |b| {
+        b.iter(|| black_box(black_box(&poly).signed_distances(black_box(&q))))
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    targets = bench_hull
+}
+criterion_main!(benches);
