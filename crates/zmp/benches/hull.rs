@@ -11,7 +11,7 @@ mod oracle;
 use core::hint::black_box;
 use core::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use nalgebra::Vector2;
 use poise_zmp::ConvexPolygon;
 
@@ -55,7 +55,16 @@ fn poses() -> Vec<(Vector2<f64>, Vector2<f64>, f64, f64)> {
         .collect()
 }
 
-fn bench_hull(c: &mut Criterion) {
+/// The four input sets over the 64 poses: two feet (10 points), one foot (5), two
+/// rectangles (8), one rectangle counter-clockwise (4).
+struct Inputs {
+    two_feet: Vec<Vec<Vector2<f64>>>,
+    one_foot: Vec<[Vector2<f64>; 5]>,
+    two_rects: Vec<Vec<Vector2<f64>>>,
+    one_rect_ccw: Vec<[Vector2<f64>; 4]>,
+}
+
+fn inputs() -> Inputs {
     let poses = poses();
     let two_feet: Vec<Vec<Vector2<f64>>> = poses
         .iter()
@@ -79,6 +88,21 @@ fn bench_hull(c: &mut Criterion) {
             [br, fr, fl, bl]
         })
         .collect();
+    Inputs {
+        two_feet,
+        one_foot,
+        two_rects,
+        one_rect_ccw,
+    }
+}
+
+fn bench_hull(c: &mut Criterion) {
+    let Inputs {
+        two_feet,
+        one_foot,
+        two_rects,
+        one_rect_ccw,
+    } = inputs();
     let mut g = c.benchmark_group("hull");
     let mut poly = ConvexPolygon::<12>::default();
     let mut old = oracle::polygon::ConvexPolygon::<12>::default();
@@ -120,4 +144,58 @@ criterion_group! {
     config = Criterion::default().warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
     targets = bench_hull
 }
-criterion_main!(benches);
+/// `HULL_COUNT=1 valgrind --tool=callgrind --toggle-collect='*count_*' <bench binary>`:
+/// each case 64 000 times through a function of its own, new and old code, for
+/// instructions per call that do not depend on how long criterion runs.
+#[inline(never)]
+fn count_new(set: &[impl AsRef<[Vector2<f64>]>], ccw: bool) -> usize {
+    let mut poly = ConvexPolygon::<12>::default();
+    let mut ok = 0;
+    for _ in 0..1000 {
+        for pts in set {
+            let pts = black_box(pts.as_ref());
+            let r = if ccw {
+                poly.update_hull_ccw(pts)
+            } else {
+                poly.update_hull(pts)
+            };
+            ok += usize::from(r.is_ok());
+        }
+    }
+    ok
+}
+
+#[inline(never)]
+fn count_old(set: &[impl AsRef<[Vector2<f64>]>], ccw: bool) -> usize {
+    let mut poly = oracle::polygon::ConvexPolygon::<12>::default();
+    let mut ok = 0;
+    for _ in 0..1000 {
+        for pts in set {
+            let pts = black_box(pts.as_ref());
+            let r = if ccw {
+                poly.update_hull_ccw(pts)
+            } else {
+                poly.update_hull(pts)
+            };
+            ok += usize::from(r.is_ok());
+        }
+    }
+    ok
+}
+
+fn main() {
+    if std::env::var_os("HULL_COUNT").is_some() {
+        let i = inputs();
+        let which = std::env::var("HULL_COUNT").unwrap_or_default();
+        let n = match which.as_str() {
+            "two_feet" => count_new(&i.two_feet, false) + count_old(&i.two_feet, false),
+            "one_foot" => count_new(&i.one_foot, false) + count_old(&i.one_foot, false),
+            "two_rects" => count_new(&i.two_rects, false) + count_old(&i.two_rects, false),
+            _ => count_new(&i.one_rect_ccw, true) + count_old(&i.one_rect_ccw, true),
+        };
+        println!("{which}: {n} hulls");
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
