@@ -14,11 +14,14 @@
 //! same channel and the same length, within 65 535 bytes: consecutive messages of a
 //! channel are nearly identical byte for byte at the same offsets (CDR verdicts: ~10
 //! agreeing stretches per record, 60 % of its bytes). Then the record's 8-byte words
-//! are compared with the candidate's, 64 at a time into a bit mask without branches;
-//! each run of equal words is one match at that distance, widened bytewise at both ends
-//! through the XOR of the neighbouring words (and run on word by word past the batch,
-//! into the next records, while they agree). Runs under [`MIN_RUN`] bytes stay
-//! literals. Records without a same-length candidate (the JSON scene, whose numbers
+//! are compared with the candidate's, 64 at a time (in fixed 64-byte pieces, eight
+//! loads, XORs and tests without bounds checks or branches) into a bit mask, the XORs
+//! kept; each run of equal words is one match at that distance, widened bytewise at
+//! both ends through the kept XORs of the neighbouring words (leading/trailing zeros:
+//! no loads, no loops), and run on word by word past the batch, into the next records,
+//! while they agree. Runs under [`MIN_RUN`] bytes stay literals. The sequence emitter
+//! writes the common sequence (≤ 64 literals) with fixed-size stores
+//! ([`super::lz4_seq::Sink::sequence`]). Records without a same-length candidate (the JSON scene, whose numbers
 //! change width; a channel's first message; schemas and channels) take liblz4's own
 //! method instead: a hash table (of 5 bytes) of earlier positions of such records (so mostly
 //! the channel's previous record), matches of at least 4 bytes, misses stepping faster
@@ -60,8 +63,10 @@ pub(super) const BLOCK_MAX: usize = 4 << 20;
 const WAYS: usize = 4;
 
 /// Shortest match the word path emits, bytes: shorter agreeing stretches stay literals
-/// (a sequence costs ~3 bytes and a branchy emit).
+/// (a sequence costs ~3 bytes and a branchy emit). At most a word: a run of equal words
+/// that ends inside its batch is never shorter (it is not checked).
 const MIN_RUN: usize = 8;
+const _: () = assert!(MIN_RUN <= 8);
 
 /// Bits of the hash table's index (4 Ki entries, 16 KiB: stays in L1).
 const HASH_BITS: u32 = 12;
@@ -81,27 +86,20 @@ struct Channel {
 }
 
 impl Channel {
-    /// The start of the latest remembered record of `len` bytes, the candidate for a
-    /// record of that length.
-    fn candidate(&self, len: u64) -> Option<usize> {
-        self.ways
-            .iter()
-            .find(|r| r.at != 0 && r.len == len)
-            .map(|r| r.at - 1)
-    }
-
-    fn remember(&mut self, at: usize, len: u64) {
-        let slot = match self.ways.iter().position(|r| r.at != 0 && r.len == len) {
-            Some(k) => k,
-            None => {
-                let k = self.next;
-                self.next = (k + 1) % WAYS;
-                k
-            }
-        };
-        if let Some(r) = self.ways.get_mut(slot) {
-            *r = Recent { at: at + 1, len };
-        }
+    /// Remembers the record at `at` of `len` bytes; returns the start of the record it
+    /// replaces, the latest remembered one of that length (its candidate), if any.
+    /// Records of a new length take the ways round robin.
+    fn take(&mut self, at: usize, len: u64) -> Option<usize> {
+        let hit = self.ways.iter().position(|r| r.at != 0 && r.len == len);
+        let slot = hit.unwrap_or_else(|| {
+            let k = self.next;
+            self.next = (k + 1) % WAYS;
+            k
+        });
+        let r = self.ways.get_mut(slot)?;
+        let before = r.at;
+        *r = Recent { at: at + 1, len };
+        hit.map(|_| before - 1)
     }
 }
 
@@ -155,6 +153,7 @@ impl RecordLz4 {
                 anchor: 0,
                 sink: Sink::new(out.get_mut(body..).unwrap_or_default()),
                 table: &mut self.table,
+                xs: [0; 64],
             };
             while next < end {
                 let (stop, d) = record(&mut self.channels, records, next, start);
@@ -203,10 +202,9 @@ fn record(
         return (stop, None);
     };
     let d = state
-        .candidate(len)
+        .take(at, len)
         .filter(|&from| from >= block && at - from <= MAX_OFFSET)
         .map(|from| at - from);
-    state.remember(at, len);
     (stop, d)
 }
 
@@ -229,6 +227,49 @@ fn diff(src: &[u8], a: usize, b: usize) -> u64 {
     }
 }
 
+/// The XORs of the 8-byte words of `a` and `b` (of equal lengths, at most 64 words;
+/// little-endian, as [`diff`]) into `xs`, and their mask: bit `k` set when word `k`
+/// agrees. Whole 64-byte pieces are compared as fixed arrays (eight loads, XORs and
+/// tests, no bounds checks), the rest word by word.
+#[inline(always)]
+fn xor_words(a: &[u8], b: &[u8], xs: &mut [u64; 64]) -> u64 {
+    let (a64, a8) = a.as_chunks::<64>();
+    let (b64, b8) = b.as_chunks::<64>();
+    let (x64, _) = xs.as_chunks_mut::<8>();
+    let mut m = 0u64;
+    let mut k = 0u32;
+    for ((x, y), o) in a64.iter().zip(b64).zip(x64.iter_mut()) {
+        m |= xor_words_64(x, y, o).wrapping_shl(k);
+        k += 8;
+    }
+    let rest = xs.get_mut(k as usize..).unwrap_or_default();
+    for ((x, y), o) in a8
+        .as_chunks::<8>()
+        .0
+        .iter()
+        .zip(b8.as_chunks::<8>().0)
+        .zip(rest)
+    {
+        *o = u64::from_le_bytes(*x) ^ u64::from_le_bytes(*y);
+        m |= u64::from(*o == 0).wrapping_shl(k);
+        k += 1;
+    }
+    m
+}
+
+/// [`xor_words`] of one 64-byte piece: 8 XORs, 8 bits.
+#[inline(always)]
+fn xor_words_64(a: &[u8; 64], b: &[u8; 64], xs: &mut [u64; 8]) -> u64 {
+    let (a, _) = a.as_chunks::<8>();
+    let (b, _) = b.as_chunks::<8>();
+    let mut m = 0u64;
+    for (k, ((x, y), o)) in a.iter().zip(b).zip(xs).enumerate() {
+        *o = u64::from_le_bytes(*x) ^ u64::from_le_bytes(*y);
+        m |= u64::from(*o == 0) << k;
+    }
+    m
+}
+
 /// Whether bytes `a` and `b` of `src` exist and are equal.
 #[inline(always)]
 fn same(src: &[u8], a: usize, b: usize) -> bool {
@@ -241,6 +282,8 @@ struct Block<'a> {
     anchor: usize,
     sink: Sink<'a>,
     table: &'a mut [u32],
+    /// The word XORs of the batch [`Block::words`] is at.
+    xs: [u64; 64],
 }
 
 impl Block<'_> {
@@ -316,28 +359,31 @@ impl Block<'_> {
             else {
                 return;
             };
-            let mut m = 0u64;
-            for (k, (x, y)) in a
-                .as_chunks::<8>()
-                .0
-                .iter()
-                .zip(b.as_chunks::<8>().0)
-                .enumerate()
-            {
-                m |= u64::from(x == y) << k;
-            }
+            let mut m = xor_words(a, b, &mut self.xs);
+            // Whether a run of this batch may start too late for a match.
+            let late = p + 8 * cnt > starts;
             while m != 0 {
                 let k0 = m.trailing_zeros() as usize;
                 let k1 = k0 + (!(m >> k0)).trailing_zeros() as usize;
-                m = if k1 >= 64 { 0 } else { m & (u64::MAX << k1) };
+                // Clears the lowest run of ones (to 0 when it reaches bit 63).
+                m &= m.wrapping_add(m & m.wrapping_neg());
                 let first = p + 8 * k0;
-                let back = (diff(src, first.wrapping_sub(8), first.wrapping_sub(8 + d))
-                    .leading_zeros()
-                    / 8) as usize;
-                let from = first - back.min(first - self.anchor);
-                let mut to = p + 8 * k1;
-                if k1 == cnt {
+                let from = if k0 > 0 {
+                    // The word before differs: its agreeing top bytes. They end past the
+                    // anchor (at most the same word's agreeing bottom bytes, which do not
+                    // overlap its top ones).
+                    first - (self.xs[(k0 - 1) & 63].leading_zeros() / 8) as usize
+                } else {
+                    let x = diff(src, first.wrapping_sub(8), first.wrapping_sub(8 + d));
+                    first - ((x.leading_zeros() / 8) as usize).min(first - self.anchor)
+                };
+                let to = if k1 < cnt {
+                    // The word after differs: its agreeing bottom bytes (before `hi`).
+                    // At least one whole word agrees: `to - from >= 8 >= MIN_RUN`.
+                    p + 8 * k1 + (self.xs[k1 & 63].trailing_zeros() / 8) as usize
+                } else {
                     // The run reached the batch's end: on word by word.
+                    let mut to = p + 8 * k1;
                     loop {
                         let y = diff(src, to, to - d);
                         if y != 0 || to + 8 > ends {
@@ -346,11 +392,13 @@ impl Block<'_> {
                         }
                         to += 8;
                     }
-                } else {
-                    to += (diff(src, to, to - d).trailing_zeros() / 8) as usize;
-                }
-                let to = to.min(ends);
-                if from >= starts || to < from + MIN_RUN {
+                    let to = to.min(ends);
+                    if to < from + MIN_RUN {
+                        continue;
+                    }
+                    to
+                };
+                if late && from >= starts {
                     continue;
                 }
                 self.sink.sequence(src, self.anchor, from, d, to - from);

@@ -43,6 +43,9 @@ pub(super) const fn bound(n: usize) -> usize {
 /// Bytes a literal copy may write past its end (it moves 32-byte pieces).
 const SLACK: usize = 32;
 
+/// Most literals [`Sink::sequence`] copies as one fixed-size piece, bytes.
+const SHORT: usize = 64;
+
 /// Sequences written into a buffer sized by [`bound`]. A write that would not fit is
 /// dropped and marks the sink `full` (the block is then stored raw instead), so the
 /// encoder can never write out of bounds nor emit a truncated block as valid.
@@ -83,26 +86,31 @@ impl<'a> Sink<'a> {
         let mut k = 0;
         while k < len {
             let (Some(s), Some(d)) = (
-                src.get(from + k..from + k + SLACK),
-                self.buf.get_mut(self.at + k..self.at + k + SLACK),
+                src.get(from + k..).and_then(<[u8]>::first_chunk::<SLACK>),
+                self.buf
+                    .get_mut(self.at + k..)
+                    .and_then(<[u8]>::first_chunk_mut::<SLACK>),
             ) else {
                 break;
             };
-            d.copy_from_slice(s);
+            *d = *s;
             k += SLACK;
         }
         if k < len {
-            // The last piece, exactly (near the end of the block or the buffer).
-            let k = k.min(len);
-            match (
-                src.get(from + k..from + len),
-                self.buf.get_mut(self.at + k..self.at + len),
-            ) {
-                (Some(s), Some(d)) => d.copy_from_slice(s),
-                _ => self.full = true,
-            }
+            self.copy_exact(src, from + k, self.at + k, len - k);
         }
         self.at += len;
+    }
+
+    /// The last piece of [`Sink::copy`], exactly (near the end of the block or the
+    /// buffer): `src[from..from + len]` to `buf[to..]`; marks the sink `full` when it
+    /// does not fit.
+    #[cold]
+    fn copy_exact(&mut self, src: &[u8], from: usize, to: usize, len: usize) {
+        match (src.get(from..from + len), self.buf.get_mut(to..to + len)) {
+            (Some(s), Some(d)) => d.copy_from_slice(s),
+            _ => self.full = true,
+        }
     }
 
     /// Appends one length's extra bytes (after a nibble of 15): 255s, then the remainder.
@@ -116,6 +124,14 @@ impl<'a> Sink<'a> {
 
     /// Appends a sequence: the literals `src[from..to]`, then a match of `len`
     /// (≥ [`MIN_MATCH`]) bytes at `offset` (1..=[`MAX_OFFSET`]) back.
+    ///
+    /// The common case (at most [`SHORT`] literals, a match under 270 bytes: at most
+    /// one extra length byte each) is written with fixed-size stores into a fixed
+    /// window of the buffer: the token and the literal length's byte, the literals as
+    /// one 64-byte copy, the offset and the match length's byte as 4 bytes; the bytes
+    /// written past a field's end are overwritten by the next one (or lie past
+    /// [`Sink::len`]). Longer literals take [`Sink::sequence_long`]; where the window
+    /// does not fit (the end of the buffer or of `src`), the byte-exact path takes over.
     #[inline(always)]
     pub(super) fn sequence(
         &mut self,
@@ -127,6 +143,76 @@ impl<'a> Sink<'a> {
     ) {
         let ll = to - from;
         let ml = len - MIN_MATCH;
+        if ll > SHORT || ml >= 15 + 255 {
+            return self.sequence_long(src, from, ll, offset, ml);
+        }
+        let (Some(out), Some(lits)) = (
+            self.buf
+                .get_mut(self.at..)
+                .and_then(<[u8]>::first_chunk_mut::<{ SHORT + 8 }>),
+            src.get(from..).and_then(<[u8]>::first_chunk::<SHORT>),
+        ) else {
+            return self.sequence_exact(src, from, ll, offset, ml);
+        };
+        let token = ((ll.min(15) as u8) << 4) | ml.min(15) as u8;
+        let tail = (offset as u32 & 0xFFFF) | (ml.wrapping_sub(15) as u32 & 0xFF) << 16;
+        let q = if ll < 15 {
+            out[0] = token;
+            if let Some(d) = out.get_mut(1..).and_then(<[u8]>::first_chunk_mut::<SHORT>) {
+                *d = *lits;
+            }
+            1 + ll
+        } else {
+            out[0] = token;
+            out[1] = (ll - 15) as u8;
+            if let Some(d) = out.get_mut(2..).and_then(<[u8]>::first_chunk_mut::<SHORT>) {
+                *d = *lits;
+            }
+            2 + ll
+        };
+        // q <= SHORT + 2: the tail's 4 bytes fit the window.
+        if let Some(t) = out.get_mut(q..).and_then(<[u8]>::first_chunk_mut::<4>) {
+            *t = tail.to_le_bytes();
+        }
+        self.at += q + 2 + usize::from(ml >= 15);
+    }
+
+    /// [`Sink::sequence`] with more than [`SHORT`] literals or a long match: the
+    /// literals in 32-byte pieces into a window checked once.
+    #[inline(never)]
+    fn sequence_long(&mut self, src: &[u8], from: usize, ll: usize, offset: usize, ml: usize) {
+        if ll >= 15 + 255 || ml >= 15 + 255 {
+            return self.sequence_exact(src, from, ll, offset, ml);
+        }
+        let token = ((ll.min(15) as u8) << 4) | ml.min(15) as u8;
+        let head = 1 + usize::from(ll >= 15);
+        let pieces = ll.next_multiple_of(SLACK);
+        let out = self.buf.get_mut(self.at..).unwrap_or_default();
+        let Some(h) = out.first_chunk_mut::<2>() else {
+            return self.sequence_exact(src, from, ll, offset, ml);
+        };
+        *h = [token, ll.wrapping_sub(15) as u8];
+        let (Some(d), Some(s)) = (
+            out.get_mut(head..head + pieces + 4),
+            src.get(from..from + pieces),
+        ) else {
+            return self.sequence_exact(src, from, ll, offset, ml);
+        };
+        let (dp, _) = d.as_chunks_mut::<SLACK>();
+        for (o, i) in dp.iter_mut().zip(s.as_chunks::<SLACK>().0) {
+            *o = *i;
+        }
+        let tail = (offset as u32 & 0xFFFF) | (ml.wrapping_sub(15) as u32 & 0xFF) << 16;
+        if let Some(t) = d.get_mut(ll..).and_then(<[u8]>::first_chunk_mut::<4>) {
+            *t = tail.to_le_bytes();
+        }
+        self.at += head + ll + 2 + usize::from(ml >= 15);
+    }
+
+    /// [`Sink::sequence`] byte by byte, for any lengths (`ll` literals, match length
+    /// − 4 `ml`).
+    #[cold]
+    fn sequence_exact(&mut self, src: &[u8], from: usize, ll: usize, offset: usize, ml: usize) {
         self.byte(((ll.min(15) as u8) << 4) | ml.min(15) as u8);
         if ll >= 15 {
             self.put_len(ll - 15);

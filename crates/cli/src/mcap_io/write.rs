@@ -25,6 +25,18 @@ impl AtomicFile {
     /// # Errors
     /// When the temporary file cannot be created.
     pub fn create(target: &Path) -> anyhow::Result<(Self, BufWriter<File>)> {
+        Self::create_buffered(target, 1 << 20)
+    }
+
+    /// [`AtomicFile::create`] with a write buffer of `capacity` bytes: writes at least
+    /// that long skip the buffer (go straight to the file, after what it holds).
+    ///
+    /// # Errors
+    /// When the temporary file cannot be created.
+    pub fn create_buffered(
+        target: &Path,
+        capacity: usize,
+    ) -> anyhow::Result<(Self, BufWriter<File>)> {
         let name = target
             .file_name()
             .and_then(|n| n.to_str())
@@ -37,7 +49,7 @@ impl AtomicFile {
             target: target.to_path_buf(),
             committed: false,
         };
-        Ok((guard, BufWriter::with_capacity(1 << 20, file)))
+        Ok((guard, BufWriter::with_capacity(capacity, file)))
     }
 
     /// The final path.
@@ -90,6 +102,10 @@ pub enum Compression {
     Zstd,
 }
 
+/// Write buffer of an MCAP output, bytes: below a chunk's stored size, so chunks skip
+/// it.
+const MCAP_WRITE_BUFFER: usize = 64 << 10;
+
 /// An MCAP output file, written atomically through [`McapWriter`].
 #[derive(Debug)]
 pub struct McapOut {
@@ -116,7 +132,10 @@ impl McapOut {
         compression: Compression,
         level: u32,
     ) -> anyhow::Result<Self> {
-        let (file, w) = AtomicFile::create(target)?;
+        // A chunk (~1 MiB) is written in one piece from the compressor's buffer: with a
+        // smaller write buffer it goes straight to the file instead of being copied into
+        // the buffer first; the small records (headers, indexes, summary) are buffered.
+        let (file, w) = AtomicFile::create_buffered(target, MCAP_WRITE_BUFFER)?;
         let writer = McapWriter::new(
             w,
             compression,
