@@ -155,10 +155,31 @@ impl RecordLz4 {
                 table: &mut self.table,
                 xs: [0; 64],
             };
+            // Consecutive records matched at the same distance (a channel's messages
+            // back to back) are one stretch for the word path: its batches and runs
+            // then cross record boundaries without starting over.
+            let mut stretch: Option<(usize, usize, usize)> = None; // (from, to, distance)
             while next < end {
                 let (stop, d) = record(&mut self.channels, records, next, start);
-                enc.segment(next - start, stop.min(end) - start, d);
+                let (s, e) = (next - start, stop.min(end) - start);
+                match (stretch, d) {
+                    (Some((from, to, sd)), Some(d)) if sd == d && to == s => {
+                        stretch = Some((from, e, d));
+                    }
+                    _ => {
+                        if let Some((from, to, sd)) = stretch.take() {
+                            enc.segment(from, to, Some(sd));
+                        }
+                        match d {
+                            Some(d) => stretch = Some((s, e, d)),
+                            None => enc.segment(s, e, None),
+                        }
+                    }
+                }
                 next = stop;
+            }
+            if let Some((from, to, sd)) = stretch {
+                enc.segment(from, to, Some(sd));
             }
             let (n, full) = enc.finish();
             close_block(out, &mut at, block, (!full).then_some(n));
