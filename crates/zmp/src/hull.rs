@@ -259,9 +259,13 @@ pub(crate) fn convex_ccw<const N: usize>(
     let first = points.first()?;
     let (mut lo, mut hi) = (*first, *first);
     let (mut start, mut lowest) = (0, *first);
+    // ±0 while every coordinate is finite: x − x is NaN for NaN and ±∞ (tested once,
+    // after the loop; the extremes of non-finite points are not used).
+    let mut probe = Vector2::new(0.0, 0.0);
     for (i, p) in points.iter().enumerate() {
-        if !(p.x.is_finite() && p.y.is_finite()) {
-            return None;
+        #[allow(clippy::eq_op)] // x − x is the finiteness test
+        {
+            probe += p - p;
         }
         lo.y = if p.y < lo.y { p.y } else { lo.y };
         hi.y = if p.y > hi.y { p.y } else { hi.y };
@@ -269,6 +273,9 @@ pub(crate) fn convex_ccw<const N: usize>(
         if before(p, &lowest) {
             (start, lowest) = (i, *p);
         }
+    }
+    if !(probe.x == 0.0 && probe.y == 0.0) {
+        return None;
     }
     lo.x = lowest.x;
     // The chain's tolerance: x from the first to the last sorted point, y from its
