@@ -99,7 +99,12 @@ pub(crate) fn monotone_chain<const N: usize>(
     }
     let (slots, len) = poly.slots();
     let lower = if n <= N {
-        lower_chain(&s, n, tol.area, slots)
+        let lower = lower_chain(&s, n, tol.area, slots);
+        if let Some(k) = upper_into(&s, n, tol.area, slots, lower) {
+            *len = k;
+            return Ok(tol);
+        }
+        lower
     } else {
         let mut spare = [Vector2::zeros(); SMALL];
         let k = lower_chain(&s, n, tol.area, &mut spare);
@@ -205,6 +210,41 @@ fn lower_chain(s: &[Vector2<f64>; SMALL], n: usize, area: f64, out: &mut [Vector
         (a, b) = (b, *p);
     }
     k
+}
+
+/// The upper chain of the sorted `s[..n]` (n ≥ 2) straight into `slots` after the lower
+/// chain's `lower` entries (entry m at `slots[lower − 1 + m]`: entry 0, the last sorted
+/// point, is the lower chain's last already); returns the vertex count (the lower chain
+/// and the upper one without its ends). `None` when the stack would outgrow the slots
+/// (then [`upper_chain`] does it over again in place): the same tests as
+/// [`upper_chain`], in the same order.
+fn upper_into(
+    s: &[Vector2<f64>; SMALL],
+    n: usize,
+    area: f64,
+    slots: &mut [Vector2<f64>],
+    lower: usize,
+) -> Option<usize> {
+    let base = lower.checked_sub(1)?;
+    let (mut a, mut b) = (*slots.get(base)?, s[n.wrapping_sub(2) & MASK]);
+    *slots.get_mut(lower)? = b;
+    // The next free slot: base + the chain's length.
+    let mut top = lower + 1;
+    for p in s.get(..n.checked_sub(2)?)?.iter().rev() {
+        while !left_turn(&a, &b, p, area) {
+            top -= 1;
+            b = a;
+            if top < base + 2 {
+                break;
+            }
+            a = *slots.get(top - 2)?;
+        }
+        *slots.get_mut(top)? = *p;
+        top += 1;
+        (a, b) = (b, *p);
+    }
+    // The last entry is the first sorted point again.
+    Some(top - 1)
 }
 
 /// The upper chain of the sorted `s[..n]` (n ≥ 2), from the last point back to the first,
