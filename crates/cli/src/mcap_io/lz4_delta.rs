@@ -14,18 +14,19 @@
 //! same channel and the same length, within 65 535 bytes: consecutive messages of a
 //! channel are nearly identical byte for byte at the same offsets (CDR verdicts: ~10
 //! agreeing stretches per record, 60 % of its bytes). Then the record's 8-byte words
-//! are compared with the candidate's, 64 at a time (in fixed 64-byte pieces, eight
-//! loads, XORs and tests without bounds checks or branches) into a bit mask, the XORs
-//! kept; each run of equal words is one match at that distance, widened bytewise at
-//! both ends through the kept XORs of the neighbouring words (leading/trailing zeros:
-//! no loads, no loops), and run on word by word past the batch, into the next records,
-//! while they agree. Runs under [`MIN_RUN`] bytes stay literals. The sequence emitter
-//! writes the common sequence (≤ 64 literals) with fixed-size stores
-//! ([`super::lz4_seq::Sink::sequence`]). Records without a same-length candidate (the JSON scene, whose numbers
-//! change width; a channel's first message; schemas and channels) take liblz4's own
-//! method instead: a hash table (of 5 bytes) of earlier positions of such records (so mostly
-//! the channel's previous record), matches of at least 4 bytes, misses stepping faster
-//! the longer they run.
+//! are compared with the candidate's, 64 at a time (fixed 64-byte pieces: eight loads,
+//! XORs and tests, no bounds checks, no branches) into a bit mask, the XORs kept; each
+//! run of equal words is one match at that distance, widened bytewise at both ends
+//! through the kept XORs of its neighbouring words (leading/trailing zeros: no loads,
+//! no loops). Consecutive records at the same distance (a channel's messages back to
+//! back) are one stretch, so batches and runs cross record boundaries; a run reaching a
+//! batch's end runs on word by word. Runs under [`MIN_RUN`] bytes stay literals; the
+//! common sequence (≤ 64 literals) is written with fixed-size stores
+//! ([`super::lz4_seq::Sink::sequence`]). Records without a same-length candidate (the
+//! JSON scene, whose numbers change width; a channel's first message; schemas and
+//! channels) take liblz4's own method instead: a hash table (of 5 bytes) of earlier
+//! positions of such records (so mostly the channel's previous record), matches of at
+//! least 4 bytes, misses stepping faster the longer they run.
 //!
 //! **Why the output is correct.** Every match is emitted only over bytes compared equal
 //! at its distance, with `1 ≤ d ≤ 65 535` and its source inside the same block, so each
@@ -38,19 +39,22 @@
 //! and per block) and with a strict decoder that checks the end rules.
 //!
 //! **Trade, measured.** It is the writer's default LZ4 level
-//! ([`super::ChunkCompressor::record_lz4`]): fewer mispredicted branches outweigh more
-//! instructions. On a quiet machine (load 0.6–1.0), `poise assess` of 10⁶ generated
-//! samples, interleaved with liblz4 at acceleration 4, best of 3, two rounds: CDR in
-//! 1.46 / 1.32 CPU s against 1.53 / 1.55, JSON in 2.28 / 1.99 against 2.41 / 2.03.
-//! Under load the two were even. `poise assess` of 2·10⁴
-//! generated CDR samples (fat-LTO release, callgrind `--branch-sim=yes`): chunk
-//! flushing 83.4 M instructions and 0.59 M mispredicted branches, against 70.3 M and
-//! 0.90 M with liblz4 at acceleration 4; output 4.64 MB against 4.54 MB. At 10⁶
-//! samples: 232.4 MB against 226.8 MB (1.025×); on a loaded machine (load 1.8–2.9)
-//! CDR 1.95 s against 1.78 s, JSON 4.13 s against 4.35 s. `cargo bench -p poise-cli --bench chunk_lz4`: 0.8–1.0× liblz4's
-//! time, +3 % bytes. The verdicts' word masks are cheap, but ~10 matches per record
-//! each cost an emit, and the scene's hash search is liblz4's method without its
-//! tuning (~40 % of the instructions for 20 % of the bytes).
+//! ([`super::ChunkCompressor::record_lz4`]): fewer mispredicted branches than liblz4's
+//! hash search, and now fewer instructions per record. `poise assess -q small.mcap -o
+//! out.mcap --no-scene` on 2·10⁴ generated CDR samples (fat-LTO release, callgrind,
+//! `McapWriter::flush_chunk` inclusive): 57.6 M instructions before this word path
+//! (2,880 per verdict record), 35.0 M after (1,750: the word mask ~385, finding runs
+//! and their ends ~390, the sequences ~410, CRC-32 ~180, the record walk ~100); with
+//! the (CDR) scene 69.8 M → 44.9 M. Bytes: 4,202,457 → 4,199,046 without the scene, 4,679,269 →
+//! 4,688,218 (+0.2 %) with it; 10⁶ samples: 233.3 MB → 233.8 MB (+0.2 %). `poise
+//! assess` of 10⁶ CDR samples, old and new binary interleaved, best of 3 (CPU s): 1.11
+//! → 1.05 (load 4), 2.27 → 2.15 and 2.33 → 2.11 (load 2, the host at half speed).
+//! `cargo bench -p poise-cli --bench chunk_lz4` (no LTO, two interleaved rounds):
+//! 12.2 / 11.7 ms → 11.2 / 10.7 ms for 9.3 MB of records. What is left is per run of
+//! equal words (~8.6 per verdict record, each a sequence: ~90 instructions for both),
+//! and those runs are needed: leaving the verdicts' agreeing stretches of 9–13 bytes
+//! (~5 per record, ~7 bytes saved each, of ~210 stored) as literals would cost ~15 %
+//! more bytes.
 
 use super::compress::{LZ4_BD_4MIB, close_block, lz4_frame_header, put};
 use super::lz4_seq::{self, MAX_OFFSET, MIN_MATCH, Sink};
