@@ -143,8 +143,9 @@ impl<const N: usize> ConvexPolygon<N> {
 
     /// Makes `self` the convex hull of `points` in place, as [`ConvexPolygon::hull`]
     /// does (same vertices, same errors) but without moving a polygon: for a support
-    /// polygon rebuilt every sample. After an error `self` has no vertices (its signed
-    /// distances are NaN).
+    /// polygon rebuilt every sample. After an error `self` has no edges (its signed
+    /// distances are NaN) and no vertices — except after `TooManyVertices`, which leaves
+    /// the first `N` hull vertices (as it always has: `tests/hull_oracle.rs`).
     pub fn update_hull(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         self.clear();
         let tol = if points.len() <= hull::SMALL {
