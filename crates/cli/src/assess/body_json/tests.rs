@@ -178,6 +178,11 @@ fn edge_numbers_and_bad_inputs_agree_with_serde() {
         "1e22",
         "1e23",
         "9007199254740992e22",
+        // Exponent digit runs long enough to overflow an i64 if read naively (the short
+        // path must hand them to the general one, not panic).
+        "1.5e00000000000000000000000001",
+        "2e-99999999999999999999999999999",
+        "3.25E+123456789012345678901234567890",
         "01",
         "1.",
         ".5",

@@ -153,7 +153,9 @@ impl<'a> Scan<'a> {
             let mut e: i64 = 0;
             let from = j;
             while let Some(d) = b.get(j).map(|c| c.wrapping_sub(b'0')).filter(|&d| d <= 9) {
-                e = e * 10 + i64::from(d);
+                // Saturating: a long run (refused below, for the general path) must not
+                // overflow on the way.
+                e = e.saturating_mul(10).saturating_add(i64::from(d));
                 j += 1;
             }
             if j == from || j - from > 3 {
