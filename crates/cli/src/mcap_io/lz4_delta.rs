@@ -45,10 +45,11 @@
 //! `McapWriter::flush_chunk` inclusive): 57.6 M instructions before this word path
 //! (2,880 per verdict record), 35.0 M after (1,750: the word mask ~385, finding runs
 //! and their ends ~390, the sequences ~410, CRC-32 ~180, the record walk ~100); with
-//! the (CDR) scene 69.8 M → 44.9 M. Bytes: 4,202,457 → 4,199,046 without the scene, 4,679,269 →
-//! 4,688,218 (+0.2 %) with it; 10⁶ samples: 233.3 MB → 233.8 MB (+0.2 %). `poise
-//! assess` of 10⁶ CDR samples, old and new binary interleaved, best of 3 (CPU s): 1.11
-//! → 1.05 (load 4), 2.27 → 2.15 and 2.33 → 2.11 (load 2, the host at half speed).
+//! the (CDR) scene 69.8 M → 44.9 M. Bytes: 4,202,457 → 4,199,046 without the scene,
+//! 4,679,269 → 4,688,218 (+0.2 %) with it; 10⁶ samples: 233.3 MB → 233.8 MB
+//! (+0.2 %). `poise assess` of 10⁶ CDR samples, old and new binary interleaved, best
+//! of 3 (CPU s): 1.11 → 1.05 (load 4), 2.27 → 2.15 and 2.33 → 2.11 (load 2, the host
+//! at half speed).
 //! `cargo bench -p poise-cli --bench chunk_lz4` (no LTO, two interleaved rounds):
 //! 12.2 / 11.7 ms → 11.2 / 10.7 ms for 9.3 MB of records. What is left is per run of
 //! equal words (~8.6 per verdict record, each a sequence: ~90 instructions for both),
