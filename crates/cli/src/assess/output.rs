@@ -33,8 +33,8 @@ pub const DEFAULT_SCENE_RATE: f64 = 30.0;
 /// How the verdict MCAP is written.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OutputSettings {
-    /// Chunk compression. Default LZ4 (~227 MB per 10⁶ CDR verdicts with the 30 Hz
-    /// scene; zstd ~113 MB and slower; none ~530 MB and faster).
+    /// Chunk compression. Default LZ4 (~234 MB per 10⁶ CDR verdicts with the 30 Hz
+    /// CDR scene; zstd ~108 MB and slower; none ~483 MB and faster).
     pub compression: Compression,
     /// Compression level: 0 for the default (zstd's own; LZ4's fast mode at acceleration
     /// 4); zstd 1–22; LZ4 1–2 acceleration 1, 3–12 LZ4 HC.

@@ -51,7 +51,7 @@ pub struct AssessArgs {
     #[arg(long)]
     pub no_scene: bool,
     /// Chunk compression of the output MCAP. Per 10^6 CDR verdicts with the 30 Hz scene:
-    /// lz4 ~232 MB; zstd ~113 MB, ~1.8x the CPU time of lz4; none ~530 MB, ~0.8x.
+    /// lz4 ~234 MB; zstd ~108 MB, ~2.2x the CPU time of lz4; none ~483 MB, ~0.8x.
     #[arg(long, value_enum, default_value_t = Compression::Lz4)]
     pub compression: Compression,
     /// Compression level (0: the default, for lz4 poise's record-aware encoder; zstd 1-22;
