@@ -147,41 +147,29 @@ criterion_group! {
 /// `HULL_COUNT=1 valgrind --tool=callgrind --toggle-collect='*count_*' <bench binary>`:
 /// each case 64 000 times through a function of its own, new and old code, for
 /// instructions per call that do not depend on how long criterion runs.
-#[inline(never)]
-fn count_new(set: &[impl AsRef<[Vector2<f64>]>], ccw: bool) -> usize {
-    let mut poly = ConvexPolygon::<12>::default();
-    let mut ok = 0;
-    for _ in 0..1000 {
-        for pts in set {
-            let pts = black_box(pts.as_ref());
-            let r = if ccw {
-                poly.update_hull_ccw(pts)
-            } else {
-                poly.update_hull(pts)
-            };
-            ok += usize::from(r.is_ok());
+macro_rules! counter {
+    ($name:ident, $polygon:ty) => {
+        #[inline(never)]
+        fn $name(set: &[impl AsRef<[Vector2<f64>]>], ccw: bool) -> usize {
+            let mut poly = <$polygon>::default();
+            let mut ok = 0;
+            for _ in 0..1000 {
+                for pts in set {
+                    let pts = black_box(pts.as_ref());
+                    let r = if ccw {
+                        poly.update_hull_ccw(pts)
+                    } else {
+                        poly.update_hull(pts)
+                    };
+                    ok += usize::from(r.is_ok());
+                }
+            }
+            ok
         }
-    }
-    ok
+    };
 }
-
-#[inline(never)]
-fn count_old(set: &[impl AsRef<[Vector2<f64>]>], ccw: bool) -> usize {
-    let mut poly = oracle::polygon::ConvexPolygon::<12>::default();
-    let mut ok = 0;
-    for _ in 0..1000 {
-        for pts in set {
-            let pts = black_box(pts.as_ref());
-            let r = if ccw {
-                poly.update_hull_ccw(pts)
-            } else {
-                poly.update_hull(pts)
-            };
-            ok += usize::from(r.is_ok());
-        }
-    }
-    ok
-}
+counter!(count_new, ConvexPolygon::<12>);
+counter!(count_old, oracle::polygon::ConvexPolygon::<12>);
 
 fn main() {
     if std::env::var_os("HULL_COUNT").is_some() {

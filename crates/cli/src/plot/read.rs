@@ -6,6 +6,7 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use mcap::records::{Channel, MessageHeader, SchemaHeader};
 
+use crate::assess::scene::DecodedEntity;
 use crate::mcap_io::{SkippedChunk, Visitor, read_mcap};
 
 /// The verdict fields a figure needs, one per sample.
@@ -95,48 +96,51 @@ fn class_index(name: &str) -> usize {
         .unwrap_or(4)
 }
 
+/// The outlines of a JSON scene update (`foxglove.SceneUpdate`).
 fn scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
     let msg: SceneMsg = serde_json::from_slice(data).ok()?;
-    let mut o = Outlines {
-        t,
-        ..Outlines::default()
-    };
-    let points = |e: &SceneEntity| {
-        e.lines
-            .iter()
-            .flat_map(|l| l.points.iter().map(|p| (p.x, p.y)))
-            .collect::<Vec<_>>()
-    };
-    for e in &msg.entities {
-        match e.id.as_str() {
-            crate::assess::scene::BOS_ENTITY => {
-                o.bos = points(e);
-                if let Some(kv) = e.metadata.iter().find(|kv| kv.key == "class") {
-                    o.class = class_index(&kv.value);
-                }
-            }
-            crate::assess::scene::SUPPORT_ENTITY => o.support = points(e),
-            _ => {}
-        }
-    }
-    Some(o)
+    let entities: Vec<DecodedEntity> = msg
+        .entities
+        .into_iter()
+        .map(|e| DecodedEntity {
+            id: e.id,
+            metadata: e
+                .metadata
+                .into_iter()
+                .map(|kv| (kv.key, kv.value))
+                .collect(),
+            lines: e
+                .lines
+                .into_iter()
+                .map(|l| l.points.into_iter().map(|p| [p.x, p.y, 0.0]).collect())
+                .collect(),
+            ..DecodedEntity::default()
+        })
+        .collect();
+    Some(outlines_of(t, &entities))
 }
 
 /// [`scene_outlines`] of a CDR scene.
 fn cdr_scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
     let entities = crate::assess::scene::decode_cdr(data).ok()?;
+    Some(outlines_of(t, &entities))
+}
+
+/// The BoS outline (with the class it is drawn in) and the support polygon among a
+/// scene's entities, by their ids.
+fn outlines_of(t: f64, entities: &[DecodedEntity]) -> Outlines {
     let mut o = Outlines {
         t,
         ..Outlines::default()
     };
-    let points = |e: &crate::assess::scene::DecodedEntity| {
+    let points = |e: &DecodedEntity| {
         e.lines
             .iter()
             .flatten()
             .map(|p| (p[0], p[1]))
             .collect::<Vec<_>>()
     };
-    for e in &entities {
+    for e in entities {
         match e.id.as_str() {
             crate::assess::scene::BOS_ENTITY => {
                 o.bos = points(e);
@@ -148,7 +152,7 @@ fn cdr_scene_outlines(t: f64, data: &[u8]) -> Option<Outlines> {
             _ => {}
         }
     }
-    Some(o)
+    o
 }
 
 fn nan(x: Option<f64>) -> f64 {
