@@ -2,7 +2,7 @@
 //! the step under way (eq. 7).
 
 use nalgebra::{Vector2, Vector3};
-use poise_saddle::{BaseOfSupport, SaddleState};
+use poise_saddle::{BaseOfSupport, SaddleSummary};
 
 use super::Assessor;
 use crate::Side;
@@ -23,7 +23,7 @@ pub(crate) fn cart_table_zmp(com: &Vector3<f64>, acc: &Vector3<f64>, g: f64) -> 
 pub(super) fn finish(
     a: &Assessor,
     s: &Sample,
-    st: &SaddleState,
+    st: &SaddleSummary,
     vel: Vector3<f64>,
     poly: &super::SupportPolygon,
     v: &mut Verdict,
@@ -50,7 +50,7 @@ pub(super) fn finish(
     }
 
     let thr = a.settings.marginal_threshold;
-    let xm = st.xcom_margin.distance;
+    let xm = st.xcom_margin;
     if xm >= 0.0 {
         // A measured CoP (force plates) outranks the cart-table ZMP, which comes from a
         // twice-differentiated marker CoM and is the noisier of the two (~0.1 m RMS
@@ -101,7 +101,7 @@ fn nearest_foot(s: &Sample, p: Vector2<f64>) -> Side {
 
 /// The swing foot's planned landing (Tiseo 2018 eq. 7) and the XCoM margin to the BoS
 /// it would make with the stance foot.
-fn swing_landing(a: &Assessor, s: &Sample, st: &SaddleState, stance: Side, v: &mut Verdict) {
+fn swing_landing(a: &Assessor, s: &Sample, st: &SaddleSummary, stance: Side, v: &mut Verdict) {
     let p = s.feet[side_index(stance)].cop.xy();
     let width = a.step_width();
     let Ok(sw) = poise_saddle::swing_foot_x(p, s.com.xy(), width, a.max_step_length()) else {
@@ -120,7 +120,7 @@ fn swing_landing(a: &Assessor, s: &Sample, st: &SaddleState, stance: Side, v: &m
         Side::Right => (landing, p),
     };
     // Only asked when the XCoM is outside the current BoS (the class needs it then).
-    if st.xcom_margin.distance >= 0.0 {
+    if st.xcom_margin >= 0.0 {
         return;
     }
     // Same CoM, same XCoM: only the frame and its BoS change (eq. 1, A.5, 9).

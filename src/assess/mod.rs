@@ -11,7 +11,7 @@ pub use polygon::{SupportPolygon, support_polygon};
 pub use settings::AssessorSettings;
 
 use nalgebra::{Vector2, Vector3};
-use poise_saddle::{SaddleInput, SaddleSpace, SaddleState};
+use poise_saddle::{SaddleInput, SaddleSpace, SaddleSummary};
 
 use crate::Side;
 use crate::error::SettingsError;
@@ -140,7 +140,10 @@ impl Assessor {
     }
 
     fn evaluate(&mut self, s: &Sample, v: &mut Verdict) -> Result<(), Reason> {
-        if let Some(role) = s.missing.first() {
+        // `first` walks every role; the emptiness test is one compare.
+        if !s.missing.is_empty()
+            && let Some(role) = s.missing.first()
+        {
             return Err(Reason::MissingMarker(role));
         }
         validate::sample(s, self.settings.max_speed)?;
@@ -163,7 +166,7 @@ impl Assessor {
         };
         let state = self
             .space
-            .evaluate(&input)
+            .evaluate_summary(&input)
             .map_err(validate::saddle_reason)?;
         let phase = s.phase();
         if phase == crate::SupportPhase::Double {
@@ -242,7 +245,7 @@ fn arr(v: Vector2<f64>) -> [f64; 2] {
     [v.x, v.y]
 }
 
-fn fill_saddle(v: &mut Verdict, st: &SaddleState) {
+fn fill_saddle(v: &mut Verdict, st: &SaddleSummary) {
     v.saddle_point = arr(st.frame.origin);
     v.saddle_heading = st.frame.lambda;
     v.cop_distance = st.frame.cop_distance;
@@ -255,6 +258,6 @@ fn fill_saddle(v: &mut Verdict, st: &SaddleState) {
         v.potential_energy = p.energy;
         v.model_com_height = p.h_com;
     }
-    v.com_margin = st.com_margin.distance;
-    v.xcom_margin = st.xcom_margin.distance;
+    v.com_margin = st.com_margin;
+    v.xcom_margin = st.xcom_margin;
 }

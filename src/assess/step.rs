@@ -4,7 +4,7 @@
 
 use nalgebra::{Vector2, Vector3};
 use poise_fpe::{StepInput, StepRequirement};
-use poise_saddle::SaddleState;
+use poise_saddle::SaddleSummary;
 
 use super::Assessor;
 use crate::sample::Sample;
@@ -21,7 +21,7 @@ pub(super) struct Requirement {
 }
 
 /// The capture-point step: land on ξ (the XCoM).
-pub(super) fn capture(stance: Vector2<f64>, st: &SaddleState) -> Requirement {
+pub(super) fn capture(stance: Vector2<f64>, st: &SaddleSummary) -> Requirement {
     Requirement {
         target: st.xcom,
         length: (st.xcom - stance).norm(),
@@ -35,7 +35,7 @@ pub(super) fn requirement(
     s: &Sample,
     vel: Vector3<f64>,
     stance: Vector2<f64>,
-    st: &SaddleState,
+    st: &SaddleSummary,
 ) -> Requirement {
     let capture = capture(stance, st);
     let Some(advisor) = a.fpe.as_ref() else {

@@ -62,5 +62,5 @@ pub use gait::{
 };
 pub use potential::{LegHeight, Legs, Potential, PotentialStatus, Side, leg_height, potential};
 pub use settings::{DEFAULT_HEEL_TO_COP, STANDARD_GRAVITY, SaddleSettings, XcomLength};
-pub use space::{Margins, SaddleInput, SaddleSpace, SaddleState};
+pub use space::{Margins, SaddleInput, SaddleSpace, SaddleState, SaddleSummary};
 pub use support::{BaseOfSupport, Margin, natural_frequency, xcom};

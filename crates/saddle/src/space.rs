@@ -7,7 +7,7 @@ use crate::error::{Quantity, SaddleError, SettingsError, positive};
 use crate::frame::SaddleFrame;
 use crate::potential::{Legs, PotentialStatus, Side, potential_streamed};
 use crate::settings::SaddleSettings;
-use crate::support::{BaseOfSupport, Margin};
+use crate::support::{BaseOfSupport, Margin, MarginForm};
 
 mod stability;
 
@@ -59,6 +59,35 @@ pub struct SaddleState {
     pub com_margin: Margin,
     /// Margin of the XCoM to the BoS border (eq. 9).
     pub xcom_margin: Margin,
+}
+
+/// [`SaddleState`] with the margins as signed distances only, from
+/// [`SaddleSpace::evaluate_summary`] (for callers that read no nearest border point).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SaddleSummary {
+    /// The saddle frame (s0, λ, axes), eq. 1 and A.2–A.5.
+    pub frame: SaddleFrame,
+    /// The BoS of eq. 9 (d_h, r_L, r_R).
+    pub bos: BaseOfSupport,
+    /// CoM in SS (m): (x_SS, y_SS, z) — z is unchanged by eq. 1.
+    pub com_ss: Vector3<f64>,
+    /// CoM velocity in SS (m/s).
+    pub com_velocity_ss: Vector3<f64>,
+    /// The side of the saddle line the CoM is on (y_SS ≥ 0 → left), eq. 2.
+    pub side: Side,
+    /// U, h_CoM and F on that side (eq. 2–4), or out of reach.
+    pub potential: PotentialStatus,
+    /// ω0 = sqrt(g/l) (1/s) used for the XCoM.
+    pub omega0: f64,
+    /// XCoM = c + v/ω0 in TS (m, ground plane), Hof et al. 2005.
+    pub xcom: Vector2<f64>,
+    /// XCoM in SS (m).
+    pub xcom_ss: Vector2<f64>,
+    /// Signed distance of the CoM to the BoS border (m, + inside; the sign bit is set
+    /// exactly when the CoM is outside), eq. 9: [`Margin::distance`].
+    pub com_margin: f64,
+    /// Signed distance of the XCoM to the BoS border (m, + inside), eq. 9.
+    pub xcom_margin: f64,
 }
 
 /// The saddle-space evaluator: validated settings, no state, no allocation.
@@ -140,7 +169,55 @@ impl SaddleSpace {
     /// at or below the ground).
     #[inline]
     pub fn evaluate(&self, input: &SaddleInput) -> Result<SaddleState, SaddleError> {
-        let s = self.unchecked(input);
+        let (s, potential) = self.evaluate_in::<Margin>(input)?;
+        Ok(SaddleState {
+            frame: s.frame,
+            bos: s.bos,
+            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
+            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
+            side: s.side,
+            potential,
+            // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
+            omega0: 1.0 / s.inv_omega0,
+            xcom: s.xcom,
+            xcom_ss: s.x_ss,
+            com_margin: s.com_margin,
+            xcom_margin: s.xcom_margin,
+        })
+    }
+
+    /// [`SaddleSpace::evaluate`] with the two margins as signed distances only (no
+    /// nearest border points, which are most of the margins' cost): every other value
+    /// and every error is that of `evaluate`, bit for bit.
+    ///
+    /// # Errors
+    /// As [`SaddleSpace::evaluate`].
+    #[inline]
+    pub fn evaluate_summary(&self, input: &SaddleInput) -> Result<SaddleSummary, SaddleError> {
+        let (s, potential) = self.evaluate_in::<f64>(input)?;
+        Ok(SaddleSummary {
+            frame: s.frame,
+            bos: s.bos,
+            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
+            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
+            side: s.side,
+            potential,
+            omega0: 1.0 / s.inv_omega0,
+            xcom: s.xcom,
+            xcom_ss: s.x_ss,
+            com_margin: s.com_margin,
+            xcom_margin: s.xcom_margin,
+        })
+    }
+
+    /// What [`SaddleSpace::evaluate`] and [`SaddleSpace::evaluate_summary`] share: the
+    /// checked stability core with margins of the form `M`, and the potential.
+    #[inline(always)]
+    fn evaluate_in<M: MarginForm>(
+        &self,
+        input: &SaddleInput,
+    ) -> Result<(stability::Stability<M>, PotentialStatus), SaddleError> {
+        let s = self.unchecked::<M>(input);
         let mass = input.mass;
         // The mass joins the quick test (finite through the sum, positive here); a sample
         // it cannot vouch for takes the documented checks in order, mass first.
@@ -159,26 +236,9 @@ impl SaddleSpace {
             h_right: input.h_right,
         };
         let (cop, h) = legs.of(s.side);
-        Ok(SaddleState {
-            frame: s.frame,
-            bos: s.bos,
-            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
-            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
-            side: s.side,
-            potential: potential_streamed(
-                s.side,
-                cop,
-                h,
-                input.com.xy(),
-                mass * self.settings.gravity,
-            ),
-            // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
-            omega0: 1.0 / s.inv_omega0,
-            xcom: s.xcom,
-            xcom_ss: s.x_ss,
-            com_margin: s.com_margin,
-            xcom_margin: s.xcom_margin,
-        })
+        let potential =
+            potential_streamed(s.side, cop, h, input.com.xy(), mass * self.settings.gravity);
+        Ok((s, potential))
     }
 
     /// The mass check of [`SaddleSpace::evaluate`], on the cold path.

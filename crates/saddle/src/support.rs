@@ -112,18 +112,19 @@ impl BaseOfSupport {
     }
 
     /// [`BaseOfSupport::margins`] for a BoS made by [`BaseOfSupport::new`] from the frame
-    /// of CoPs p_L, p_R and legs h_L, h_R. The rims need r² − d_h²; r_R² = t²·D² with
+    /// of CoPs p_L, p_R and legs h_L, h_R, in the form `M` (a full [`Margin`], or its
+    /// signed distance only). The rims need r² − d_h²; r_R² = t²·D² with
     /// t = 1/2 + (h_R² − h_L²)/(2D²) (eq. A.2) is worked out here from D² directly, so
     /// the rims' roots run alongside the root D instead of after it (and after the
     /// division for 1/D). It differs from r_R·r_R in the last bits only.
     #[inline(always)]
-    pub(crate) fn margins_of_frame(
+    pub(crate) fn margins_of_frame<M: MarginForm>(
         &self,
         frame: &SaddleFrame,
         legs: (Vector2<f64>, Vector2<f64>, f64, f64),
         a_ss: Vector2<f64>,
         b_ss: Vector2<f64>,
-    ) -> [Margin; 2] {
+    ) -> [M; 2] {
         let (left, right, h_left, h_right) = legs;
         let d = left - right;
         let d2 = d.x * d.x + d.y * d.y;
@@ -131,23 +132,50 @@ impl BaseOfSupport {
         let s = 1.0 - t;
         let border = Border::with_squares(self, s * s * d2, t * t * d2);
         [
-            self.margin_on(&border, frame, a_ss),
-            self.margin_on(&border, frame, b_ss),
+            M::of(self, &border, frame, a_ss),
+            M::of(self, &border, frame, b_ss),
         ]
     }
 
     #[inline(always)]
     fn margin_on(&self, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Margin {
         let (nearest_ss, dist, inside) = border.nearest(p_ss, self.heel_to_cop);
-        // −dist outside by flipping the sign bit: a select on `inside` (a combination of
-        // two comparisons) would be a branch.
-        let outside_sign = u64::from(!inside) << 63;
         Margin {
             inside,
-            distance: f64::from_bits(dist.to_bits() ^ outside_sign),
+            distance: signed(dist, inside),
             nearest_ss,
             nearest_ts: frame.to_task(nearest_ss),
         }
+    }
+}
+
+/// −dist outside by flipping the sign bit: a select on `inside` (a combination of two
+/// comparisons) would be a branch.
+#[inline(always)]
+fn signed(dist: f64, inside: bool) -> f64 {
+    let outside_sign = u64::from(!inside) << 63;
+    f64::from_bits(dist.to_bits() ^ outside_sign)
+}
+
+/// The form a margin is worked out in: a full [`Margin`], or only its signed distance
+/// (`f64`, m, [`Margin::distance`] bit for bit) for callers that read no nearest point.
+pub(crate) trait MarginForm: Copy {
+    /// The margin of the SS point `p_ss` (m) to `bos`, whose border is `border`.
+    fn of(bos: &BaseOfSupport, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Self;
+}
+
+impl MarginForm for Margin {
+    #[inline(always)]
+    fn of(bos: &BaseOfSupport, border: &Border, frame: &SaddleFrame, p_ss: Vector2<f64>) -> Self {
+        bos.margin_on(border, frame, p_ss)
+    }
+}
+
+impl MarginForm for f64 {
+    #[inline(always)]
+    fn of(bos: &BaseOfSupport, border: &Border, _: &SaddleFrame, p_ss: Vector2<f64>) -> Self {
+        let (dist, inside) = border.distance(p_ss, bos.heel_to_cop);
+        signed(dist, inside)
     }
 }
 

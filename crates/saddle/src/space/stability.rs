@@ -15,10 +15,11 @@ use crate::frame::SaddleFrame;
 use crate::math;
 use crate::potential::Side;
 use crate::settings::XcomLength;
-use crate::support::{BaseOfSupport, Margin};
+use crate::support::{BaseOfSupport, Margin, MarginForm};
 
-/// Frame, CoM/XCoM in SS and both margins of one sample.
-pub(super) struct Stability {
+/// Frame, CoM/XCoM in SS and both margins of one sample, in the form `M` (a full
+/// [`Margin`], or the signed distance only).
+pub(super) struct Stability<M = Margin> {
     pub(super) frame: SaddleFrame,
     pub(super) bos: BaseOfSupport,
     pub(super) c_ss: Vector2<f64>,
@@ -26,8 +27,8 @@ pub(super) struct Stability {
     pub(super) side: Side,
     pub(super) xcom: Vector2<f64>,
     pub(super) x_ss: Vector2<f64>,
-    pub(super) com_margin: Margin,
-    pub(super) xcom_margin: Margin,
+    pub(super) com_margin: M,
+    pub(super) xcom_margin: M,
     /// 1/ω0 on the CoM's side (s).
     pub(super) inv_omega0: f64,
     /// The pendulum lengths l of the left and right side (m), for the checks.
@@ -56,7 +57,7 @@ impl SaddleSpace {
 
     /// The arithmetic of [`SaddleSpace::stability`], without a check.
     #[inline(always)]
-    pub(super) fn unchecked(&self, input: &SaddleInput) -> Stability {
+    pub(super) fn unchecked<M: MarginForm>(&self, input: &SaddleInput) -> Stability<M> {
         let (l_left, l_right) = match self.settings.xcom_length {
             XcomLength::SupportLeg => (input.h_left, input.h_right),
             XcomLength::ComHeight => (input.com.z, input.com.z),
@@ -114,7 +115,12 @@ impl SaddleSpace {
     /// only: they are the two leg lengths (tested anyway), or one and the same l. And
     /// D ≥ ε implies D > 0 (ε > 0 is validated).
     #[inline(always)]
-    pub(super) fn plainly_good(&self, input: &SaddleInput, s: &Stability, extra: f64) -> bool {
+    pub(super) fn plainly_good<M>(
+        &self,
+        input: &SaddleInput,
+        s: &Stability<M>,
+        extra: f64,
+    ) -> bool {
         let (l_left, l_right) = s.lengths;
         // A shallow tree, not a serial chain: the sample's branch resolves when the sum
         // is ready, and nothing after it can retire before.
@@ -132,7 +138,8 @@ impl SaddleSpace {
     #[cold]
     #[inline(never)]
     pub(super) fn first_error(&self, input: &SaddleInput) -> Option<SaddleError> {
-        let s = self.unchecked(input);
+        // The margins are not read here: the cheaper form.
+        let s = self.unchecked::<f64>(input);
         let checks = || {
             finite3(&input.com, Quantity::ComPosition)?;
             finite3(&input.com_velocity, Quantity::ComVelocity)?;

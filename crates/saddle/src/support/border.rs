@@ -16,7 +16,7 @@ use super::BaseOfSupport;
 use crate::math;
 
 /// The border pieces of a BoS, computed once per posture.
-pub(super) struct Border {
+pub(crate) struct Border {
     /// Left half (y_SS ≥ 0), right half (y_SS < 0).
     halves: [Half; 2],
     /// The stretch lo ≤ |x| ≤ hi of y = 0 where one half sticks out past the other (m);
@@ -126,6 +126,43 @@ impl Border {
     /// |p|² ≤ r² on p's half), from the same |q|² and r (`dh` is d_h, m).
     #[inline(always)]
     pub(super) fn nearest(&self, p: Vector2<f64>, dh: f64) -> (Vector2<f64>, f64, bool) {
+        let c = self.candidates(p, dh);
+        // [x, y, distance] per candidate, fetched by index: selecting three values on
+        // one comparison would compile to a branch. The arc's distance is |n − r|, or
+        // +∞ when it is out (arc_d2 − (n − r)² is then +∞, else exactly 0).
+        let k = c.h.r / (c.n + (c.dir_y - c.qy));
+        let candidates = [
+            [c.qx * k, c.dir_y * k, c.arc_dist],
+            [0.0, 0.0, 0.0],
+            [c.h.side_x, c.side_y, c.pieces_dist],
+            [c.stretch_x, 0.0, c.pieces_dist],
+        ];
+        let i = if c.pieces_wins { c.pieces } else { 0 };
+        let [x, y, distance] = candidates[i & 3];
+        let x = if p.x < 0.0 { -x } else { x };
+        (Vector2::new(x, y), distance, c.inside)
+    }
+
+    /// [`Border::nearest`] without the point: the (unsigned) distance (m) and whether p
+    /// is in the BoS — the same numbers, bit for bit, for callers that read no point
+    /// (the point's candidates and its division then are not computed at all).
+    #[inline(always)]
+    pub(super) fn distance(&self, p: Vector2<f64>, dh: f64) -> (f64, bool) {
+        let c = self.candidates(p, dh);
+        // The first minimum, as in `nearest`: a tie goes to the arc (whose distance is
+        // then the pieces' too).
+        let distance = if c.pieces_wins {
+            c.pieces_dist
+        } else {
+            c.arc_dist
+        };
+        (distance, c.inside)
+    }
+
+    /// What [`Border::nearest`] and [`Border::distance`] share: every candidate's
+    /// distance, and the pieces' points.
+    #[inline(always)]
+    fn candidates(&self, p: Vector2<f64>, dh: f64) -> Candidates {
         let (qx, qy) = (p.x.abs(), p.y);
         let h = self.half_of(qy);
 
@@ -157,27 +194,47 @@ impl Border {
         // the direction (0, 1) instead of q gives it without a select on the point:
         // dir_y − q.y is 1 at q = 0 and exactly 0 elsewhere.
         let dir_y = if n == 0.0 { 1.0 } else { qy };
-        let k = h.r / (n + (dir_y - qy));
-
-        // [x, y, distance] per candidate, fetched by index: selecting three values on
-        // one comparison would compile to a branch. The arc's distance is |n − r|, or
-        // +∞ when it is out (arc_d2 − (n − r)² is then +∞, else exactly 0).
         let arc_dist = (n - h.r).abs() + (arc_d2 - (n - h.r) * (n - h.r));
-        let pieces_dist = math::sqrt(pieces_d2);
-        let candidates = [
-            [qx * k, dir_y * k, arc_dist],
-            [0.0, 0.0, 0.0],
-            [h.side_x, side_y, pieces_dist],
-            [stretch_x, 0.0, pieces_dist],
-        ];
-        let i = if pieces_d2 < arc_d2 { pieces } else { 0 };
-        let [x, y, distance] = candidates[i & 3];
-        let x = if p.x < 0.0 { -x } else { x };
         // |q|² = |p|² exactly (squares ignore the sign); h.r is `radius(p.y)` but for a
         // NaN y, where both tests fail anyway (qx ≤ d_h or |q|² ≤ r² is then false).
         let inside = (qx <= dh) & (n2 <= h.r * h.r);
-        (Vector2::new(x, y), distance, inside)
+        Candidates {
+            h,
+            qx,
+            qy,
+            n,
+            dir_y,
+            arc_dist,
+            side_y,
+            stretch_x,
+            pieces,
+            pieces_dist: math::sqrt(pieces_d2),
+            pieces_wins: pieces_d2 < arc_d2,
+            inside,
+        }
     }
+}
+
+/// The candidates of one point (see [`Border::nearest`]), for the point or the distance.
+struct Candidates {
+    h: Half,
+    qx: f64,
+    qy: f64,
+    /// |q| (m).
+    n: f64,
+    /// The direction projected on the arc: q.y, or 1 at q = 0.
+    dir_y: f64,
+    /// The arc's distance, +∞ when the projection misses it (m).
+    arc_dist: f64,
+    /// The side segment's nearest y and the stretch's nearest x (m).
+    side_y: f64,
+    stretch_x: f64,
+    /// Index of the nearer of side (2) and stretch (3), and its distance (m).
+    pieces: usize,
+    pieces_dist: f64,
+    /// The nearer piece is strictly nearer than the arc.
+    pieces_wins: bool,
+    inside: bool,
 }
 
 /// `x` limited to [lo, hi] (lo ≤ hi); a NaN maps to `lo` (`f64::clamp` passes NaN on).
