@@ -30,11 +30,14 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     let mut pts = [Vector2::zeros(); 10];
     let mut n = 0;
     let mut feet = 0;
+    // The last loaded foot is the left one (its MT1 head is on the right of its axis).
+    let mut left = false;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
-    for f in &s.feet {
+    for (i, f) in s.feet.iter().enumerate() {
         let loaded = f.contact.loaded().unwrap_or(!any_known);
         if loaded {
             feet += 1;
+            left = i == 0;
             let (points, count) = foot_points(f, subject);
             for &p in points.iter().take(count) {
                 if let Some(slot) = pts.get_mut(n) {
@@ -45,13 +48,18 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
         }
     }
     let pts = pts.get(..n).unwrap_or(&[]);
-    // An error leaves no vertices: the margins stay NaN.
+    // An error leaves no vertices: the margins stay NaN. One foot: its outline
+    // counter-clockwise, its hull without the sort (the same vertices, bit for bit).
     let _ = if let (1, [back_left, back_right, front_left, front_right]) = (feet, pts) {
-        // One foot's rectangle (no markers): counter-clockwise, its hull without the
-        // sort. (A foot with markers is not tried: on the treadmill trial 72 % of them
-        // are not convex — MT2 next to the toe — and the check would only add to the
-        // general hull.)
+        // The rectangle (no markers).
         support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
+    } else if let (1, [heel_left, heel_right, mt1, mt5, toe]) = (feet, pts) {
+        // Heel right, the MT head on the right, toe, the other head, heel left. (On the
+        // treadmill trial 72 % of these are not convex, the toe marker — at MT2 — inside
+        // the other four: the short cut leaves a point clearly inside out, and takes the
+        // general hull for anything less clear.)
+        let (right, other) = if left { (mt1, mt5) } else { (mt5, mt1) };
+        support.update_hull_ccw(&[*heel_right, *right, *toe, *other, *heel_left])
     } else {
         support.update_hull(pts)
     };

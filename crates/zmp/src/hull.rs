@@ -62,84 +62,72 @@ pub(crate) fn before(a: &Vector2<f64>, b: &Vector2<f64>) -> bool {
     a.x < b.x || (a.x == b.x && a.y < b.y)
 }
 
-/// Monotone chain (Andrew 1979) of at most [`SMALL`] points: writes the hull vertices
-/// into `poly` (emptied first), counter-clockwise from the lowest-x (then lowest-y)
-/// point, and returns the tolerance used. Errors as [`check`] (checked while sorting),
-/// and `TooManyVertices` (`poly` then holds the first `N` vertices, no edges).
+/// Monotone chain (Andrew 1979) of at most [`SMALL`] points: makes `poly` their hull,
+/// counter-clockwise from the lowest-x (then lowest-y) point, edges cached. Errors as
+/// [`check`] (checked while sorting), `TooManyVertices` (`poly` then holds the first
+/// `N` vertices, no edges) and `DegenerateGeometry` for a hull without area (`poly`
+/// then empty).
 ///
 /// Insertion sort by (x, y), then the lower chain left to right and the upper chain
 /// right to left, each popping while the last turn is not a strict left turn
 /// (orient ≤ tolerance counts as collinear, which also drops near-duplicates).
-///
-/// Where things live, so that nothing is initialised or copied twice: the sorted points
-/// in one stack array (indexed through a mask: in bounds by construction); the lower
-/// chain straight in `poly`'s vertex slots when the n points fit there (its stack never
-/// holds more than n), else in a second array; the upper chain in place over the sorted
-/// points it has passed (its stack is never longer than the points it has read, so it
-/// only overwrites those); the top two chain entries in registers.
 pub(crate) fn monotone_chain<const N: usize>(
     points: &[Vector2<f64>],
     poly: &mut ConvexPolygon<N>,
-) -> Result<Tolerance, ZmpError> {
+) -> Result<(), ZmpError> {
     let mut s = [Vector2::zeros(); SMALL];
-    let (n, y_lo, y_hi, finite) = sort(points, &mut s);
+    let sorted = sort(points, &mut s);
+    chain_into(&s, sorted, poly)
+}
+
+/// The sorted points' count, y extremes and finiteness (the order of non-finite points
+/// is meaningless, but in bounds).
+#[derive(Clone, Copy)]
+struct Sorted {
+    n: usize,
+    y_lo: f64,
+    y_hi: f64,
+    finite: bool,
+}
+
+/// The hull of the sorted `s[..n]` into `poly`: the tolerance of [`check`] (the
+/// bounding box is x from the first to the last sorted point, y from its extremes),
+/// both chains into one stack array, then the vertices and edges in one pass.
+fn chain_into<const N: usize>(
+    s: &[Vector2<f64>; SMALL],
+    sorted: Sorted,
+    poly: &mut ConvexPolygon<N>,
+) -> Result<(), ZmpError> {
+    let Sorted {
+        n,
+        y_lo,
+        y_hi,
+        finite,
+    } = sorted;
     if n == 0 {
         return Err(ZmpError::DegenerateGeometry);
     }
     if !finite {
         return Err(ZmpError::NonFinite { what: "points" });
     }
-    // The same tolerance as `check`: the bounding box is x from the first to the last
-    // sorted point, y from y_lo to y_hi.
     let (x_lo, x_hi) = (s[0].x, s[(n - 1) & MASK].x);
     let tol = tolerance((x_hi - x_lo) * (x_hi - x_lo) + (y_hi - y_lo) * (y_hi - y_lo))?;
-    if n < 2 {
-        // Not reached: one point has no extent.
-        return Err(ZmpError::DegenerateGeometry);
-    }
-    let (slots, len) = poly.slots();
-    let lower = if n <= N {
-        let lower = lower_chain(&s, n, tol.area, slots);
-        if let Some(k) = upper_into(&s, n, tol.area, slots, lower) {
-            *len = k;
-            return Ok(tol);
-        }
-        lower
-    } else {
-        let mut spare = [Vector2::zeros(); SMALL];
-        let k = lower_chain(&s, n, tol.area, &mut spare);
-        for (slot, v) in slots.iter_mut().zip(spare.iter().take(k)) {
-            *slot = *v;
-        }
-        if k > N {
-            *len = N;
-            return Err(ZmpError::TooManyVertices { capacity: N });
-        }
-        k
-    };
-    let upper = upper_chain(&mut s, n, tol.area);
-    // The vertices: the lower chain, then the upper chain between its first entry (the
-    // lower chain's last) and its last (the first sorted point again).
-    let mut k = lower;
-    for j in 1..upper.saturating_sub(1) {
-        let Some(slot) = slots.get_mut(k) else {
-            *len = N;
-            return Err(ZmpError::TooManyVertices { capacity: N });
-        };
-        *slot = s[n.wrapping_sub(1 + j) & MASK];
-        k += 1;
-    }
-    *len = k;
-    Ok(tol)
+    // n ≥ 2 now: one point has no extent.
+    let mut h = [Vector2::zeros(); 2 * SMALL];
+    let m = chains(s, n, tol.area, &mut h);
+    poly.set_hull(h.get(..m).unwrap_or(&[]), tol)
 }
 
 /// Index mask of the [`SMALL`]-point buffers (a power of two).
 const MASK: usize = SMALL - 1;
 
+/// Index mask of the chain stack (2·[`SMALL`], a power of two).
+const STACK: usize = 2 * SMALL - 1;
+
 /// Stable insertion sort of the first [`SMALL`] `points` by (x, y) into `s`; returns
-/// how many, the least and greatest y, and whether every coordinate is finite (the
-/// order of non-finite points is meaningless, but in bounds).
-fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> (usize, f64, f64, bool) {
+/// how many, the least and greatest y (the first of equal ones) and whether every
+/// coordinate is finite.
+fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> Sorted {
     let mut n = 0usize;
     // ±0 while every coordinate is finite: x − x is NaN for NaN and ±∞.
     let mut probe = Vector2::new(0.0, 0.0);
@@ -175,7 +163,12 @@ fn sort(points: &[Vector2<f64>], s: &mut [Vector2<f64>; SMALL]) -> (usize, f64, 
         s[i & MASK] = *p;
         n += 1;
     }
-    (n, y_lo, y_hi, probe.x == 0.0 && probe.y == 0.0)
+    Sorted {
+        n,
+        y_lo,
+        y_hi,
+        finite: probe.x == 0.0 && probe.y == 0.0,
+    }
 }
 
 /// `orient(a, b, p) > area`: a strict left turn (as `polygon::orient`).
@@ -184,100 +177,71 @@ fn left_turn(a: &Vector2<f64>, b: &Vector2<f64>, p: &Vector2<f64>, area: f64) ->
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) > area
 }
 
-/// The lower chain of the sorted `s[..n]` (n ≥ 2) into `out` (at least `n` long);
-/// returns its length. The first two points start it untested, as in the textbook loop
-/// (which tests only from two entries on), so the loop tests the length only on a pop.
-fn lower_chain(s: &[Vector2<f64>; SMALL], n: usize, area: f64, out: &mut [Vector2<f64>]) -> usize {
+/// The lower chain of the sorted `s[..n]` (2 ≤ n ≤ [`SMALL`]) left to right, then the
+/// upper one right to left on top of it, in the stack `h` (at most 2n − 1 entries, the
+/// last the first point again); returns the vertex count (entries but the last).
+///
+/// Each chain pops while its last turn is not a strict left turn; the upper one never
+/// pops the lower one's last entry (its first). The top two entries live in registers
+/// (a = h[k − 2], b = h[k − 1]); every index goes through a mask (in bounds by
+/// construction: no checks in the loops). The first two points of each chain start it
+/// untested, as in the textbook loop (which tests only from two entries on), so a test
+/// of the length is needed only after a pop.
+fn chains(
+    s: &[Vector2<f64>; SMALL],
+    n: usize,
+    area: f64,
+    h: &mut [Vector2<f64>; 2 * SMALL],
+) -> usize {
     let (mut a, mut b) = (s[0], s[1]);
-    for (slot, p) in out.iter_mut().zip([a, b]) {
-        *slot = p;
-    }
-    // a = out[k − 2], b = out[k − 1].
+    h[0] = a;
+    h[1] = b;
     let mut k = 2usize;
-    for p in s.get(2..n).unwrap_or(&[]) {
-        while !left_turn(&a, &b, p, area) {
+    for i in 2..n {
+        let p = s[i & MASK];
+        while !left_turn(&a, &b, &p, area) {
             k -= 1;
             b = a;
             if k < 2 {
                 break;
             }
-            a = out.get(k - 2).copied().unwrap_or(a);
+            a = h[(k - 2) & STACK];
         }
-        if let Some(slot) = out.get_mut(k) {
-            *slot = *p;
-        }
+        h[k & STACK] = p;
         k += 1;
-        (a, b) = (b, *p);
+        (a, b) = (b, p);
     }
-    k
-}
-
-/// The upper chain of the sorted `s[..n]` (n ≥ 2) straight into `slots` after the lower
-/// chain's `lower` entries (entry m at `slots[lower − 1 + m]`: entry 0, the last sorted
-/// point, is the lower chain's last already); returns the vertex count (the lower chain
-/// and the upper one without its ends). `None` when the stack would outgrow the slots
-/// (then [`upper_chain`] does it over again in place): the same tests as
-/// [`upper_chain`], in the same order.
-fn upper_into(
-    s: &[Vector2<f64>; SMALL],
-    n: usize,
-    area: f64,
-    slots: &mut [Vector2<f64>],
-    lower: usize,
-) -> Option<usize> {
-    let base = lower.checked_sub(1)?;
-    let (mut a, mut b) = (*slots.get(base)?, s[n.wrapping_sub(2) & MASK]);
-    *slots.get_mut(lower)? = b;
-    // The next free slot: base + the chain's length.
-    let mut top = lower + 1;
-    for p in s.get(..n.checked_sub(2)?)?.iter().rev() {
-        while !left_turn(&a, &b, p, area) {
-            top -= 1;
-            b = a;
-            if top < base + 2 {
-                break;
-            }
-            a = *slots.get(top - 2)?;
-        }
-        *slots.get_mut(top)? = *p;
-        top += 1;
-        (a, b) = (b, *p);
-    }
-    // The last entry is the first sorted point again.
-    Some(top - 1)
-}
-
-/// The upper chain of the sorted `s[..n]` (n ≥ 2), from the last point back to the first,
-/// in place: entry m at `s[n − 1 − m]`; returns its length. Reading point i, the chain
-/// has at most n − 1 − i entries, so its next one goes to index i or above, over points
-/// already read. The last two points start it untested (they are entries 0 and 1 in
-/// place already).
-fn upper_chain(s: &mut [Vector2<f64>; SMALL], n: usize, area: f64) -> usize {
-    let mut u = 2usize;
-    let (mut a, mut b) = (s[n.wrapping_sub(1) & MASK], s[n.wrapping_sub(2) & MASK]);
+    // The upper chain starts at the lower one's last entry (b, the last sorted point)
+    // and the point before it.
+    let floor = k - 1;
+    (a, b) = (b, s[n.wrapping_sub(2) & MASK]);
+    h[k & STACK] = b;
+    k += 1;
     for i in (0..n.saturating_sub(2)).rev() {
         let p = s[i & MASK];
         while !left_turn(&a, &b, &p, area) {
-            u -= 1;
+            k -= 1;
             b = a;
-            if u < 2 {
+            if k < floor + 2 {
                 break;
             }
-            // Entry u − 2.
-            a = s[(n + 1 - u) & MASK];
+            a = h[(k - 2) & STACK];
         }
-        s[n.wrapping_sub(1 + u) & MASK] = p;
-        u += 1;
+        h[k & STACK] = p;
+        k += 1;
         (a, b) = (b, p);
     }
-    u
+    // The last entry is the first sorted point again.
+    k - 1
 }
 
-/// The hull of points given in strictly convex counter-clockwise order, without sorting:
-/// writes them into `poly` from the lowest-x (then lowest-y) one, as [`monotone_chain`]
-/// would, and returns the same tolerance; `None` (no vertices set) when the order is
-/// not confirmed: fewer than 3 or more than `N` points, a non-finite one, or a turn
-/// `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` anywhere around the polygon.
+/// The hull of points given in convex counter-clockwise order, without sorting: writes
+/// them into `poly` from the lowest-x (then lowest-y) one, as [`monotone_chain`] would,
+/// and returns the same tolerance; `None` (no vertices set) when the order is not
+/// confirmed: fewer than 3 or more than `N` points, a non-finite one, a turn
+/// `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` at more than one vertex, or at one
+/// vertex that is not clearly inside the others ([`clearly_inside`]; it is left out then,
+/// e.g. a toe marker behind the line of the metatarsal heads).
 ///
 /// Why the vertices are then the chain's: the computed orient of any three of these
 /// points is within 8ε·L² of the exact value (differences of floats are correctly
@@ -287,7 +251,11 @@ fn upper_chain(s: &mut [Vector2<f64>; SMALL], n: usize, area: f64) -> usize {
 /// on the vertices of a convex polygon has three consecutive ones: the distance to a
 /// chord or an edge line is unimodal along the boundary). So each of the chain's tests
 /// comes out as in exact arithmetic, where the chain keeps every vertex of a strictly
-/// convex polygon, counter-clockwise from the sorted first.
+/// convex polygon, counter-clockwise from the sorted first. With one point p left out,
+/// every orient of p and two vertices is clearly away from zero too (whatever the order
+/// of the three the chain takes, its computed value has the sign of the exact one and
+/// exceeds tol.area in size), and p is clearly inside: each test again comes out as in
+/// exact arithmetic, where the chain of points no three collinear is the exact hull.
 pub(crate) fn convex_ccw<const N: usize>(
     points: &[Vector2<f64>],
     poly: &mut ConvexPolygon<N>,
@@ -319,8 +287,9 @@ pub(crate) fn convex_ccw<const N: usize>(
     }
     lo.x = lowest.x;
     // The chain's tolerance: x from the first to the last sorted point, y from its
-    // extremes, in the same expression.
+    // extremes, in the same expression (of all the points, a left-out one too).
     let tol = tolerance((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y)).ok()?;
+    let limit = 2.0 * tol.area;
     // Counter-clockwise from the first sorted point, straight into the vertex slots
     // (the count is set only once the order is confirmed).
     let (head, tail) = points.split_at_checked(start)?;
@@ -328,33 +297,90 @@ pub(crate) fn convex_ccw<const N: usize>(
     for (slot, p) in slots.iter_mut().zip(tail.iter().chain(head)) {
         *slot = *p;
     }
-    let v = slots.get(..n)?;
-    // Left turns all round, and (x, y) rising from the first sorted point to the last
-    // and falling back: a simple convex polygon turning once (left turns alone allow a
-    // star that winds twice).
+    let v = slots.get_mut(..n)?;
+    // The one vertex whose turn is not clearly convex, if any.
+    let mut dent = None;
     let (mut a, mut b) = (*v.get(n - 2)?, *v.get(n - 1)?);
-    let mut rising = true;
     for (k, c) in v.iter().enumerate() {
-        if orient(&a, &b, c) <= 2.0 * tol.area {
-            return None;
-        }
-        // Step b → c (the first closes the polygon onto the first sorted point).
-        if k > 0 {
-            if before(&b, c) {
-                if !rising {
-                    return None;
-                }
-            } else {
-                rising = false;
-                if !before(c, &b) {
-                    return None;
-                }
+        if orient(&a, &b, c) <= limit {
+            if dent.is_some() {
+                return None;
             }
+            // Vertex b: the one before c.
+            dent = Some(k.checked_sub(1).unwrap_or(n - 1));
         }
         (a, b) = (b, *c);
     }
-    *len = n;
+    let m = match dent {
+        None => n,
+        // The first sorted point is a hull vertex: never left out.
+        Some(0) => return None,
+        Some(j) => {
+            // Move the dent to the end, the others down (in order).
+            let p = *v.get(j)?;
+            for i in j..n - 1 {
+                *v.get_mut(i)? = *v.get(i + 1)?;
+            }
+            let (q, _) = v.split_at(n - 1);
+            if !clearly_inside(q, &p, limit) {
+                return None;
+            }
+            n - 1
+        }
+    };
+    if !winds_once(v.get(..m)?) {
+        return None;
+    }
+    *len = m;
     Some(tol)
+}
+
+/// Left turns all round, and (x, y) rising from the first sorted point `v[0]` to the
+/// last and falling back: a simple convex polygon turning once (left turns alone allow
+/// a star that winds twice).
+fn winds_once(v: &[Vector2<f64>]) -> bool {
+    let mut rising = true;
+    for pair in v.windows(2) {
+        let [b, c] = pair else { return false };
+        if before(b, c) {
+            if !rising {
+                return false;
+            }
+        } else {
+            rising = false;
+            if !before(c, b) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// `p` clearly inside the polygon `q` (counter-clockwise, at least 3 vertices), clearly
+/// convex itself: every turn of `q` and every orient of p to an edge of `q` is more
+/// than `limit` (m²), and the orient of p and any two other vertices is more than
+/// `limit` in size.
+fn clearly_inside(q: &[Vector2<f64>], p: &Vector2<f64>, limit: f64) -> bool {
+    let m = q.len();
+    let (Some(&(mut a)), Some(&(mut b))) = (q.get(m.wrapping_sub(2)), q.last()) else {
+        return false;
+    };
+    for c in q {
+        if orient(&a, &b, c) <= limit || orient(&b, c, p) <= limit {
+            return false;
+        }
+        (a, b) = (b, *c);
+    }
+    // The chords (vertex pairs not adjacent).
+    for (i, x) in q.iter().enumerate() {
+        let last = if i == 0 { m - 1 } else { m };
+        for y in q.get(i + 2..last).unwrap_or(&[]) {
+            if math::abs(orient(x, y, p)) <= limit {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Gift wrapping (Jarvis march), O(n·h), no buffer, for any number of finite points:
@@ -422,9 +448,10 @@ mod tests {
         out
     }
 
-    /// The short cut is taken on clearly convex outlines (the integration tests compare
-    /// its vertices with the general hull's; here: that it is not always the fallback),
-    /// and refused on the same outline clockwise or with a reflex vertex.
+    /// The short cut is taken on clearly convex outlines and on those with one vertex
+    /// clearly inside the others (the integration tests compare its vertices with the
+    /// general hull's; here: that it is not always the fallback), and refused on the same
+    /// outline clockwise or with a vertex on a chord.
     #[test]
     fn clearly_convex_outlines_take_the_short_cut() {
         for n in 3..=12 {
@@ -444,10 +471,17 @@ mod tests {
                 cw[..n].reverse();
                 assert!(convex_ccw(&cw[..n], &mut fast).is_none());
                 if n >= 4 {
-                    // Vertex 1 at the centre: on the chord 0–2 (n = 4) or inside it.
+                    // Vertex 1 at the centre: on a chord through the centre of the others
+                    // for even n (refused), clearly inside them for odd n (left out).
                     let mut dented = all;
                     dented[1] = c;
-                    assert!(convex_ccw(&dented[..n], &mut fast).is_none());
+                    let got = convex_ccw(&dented[..n], &mut fast);
+                    assert_eq!(got.is_some(), n % 2 == 1, "n = {n}, r = {r}");
+                    if got.is_some() {
+                        monotone_chain(&dented[..n], &mut chain).unwrap();
+                        assert_eq!(fast.vertices(), chain.vertices());
+                        assert_eq!(fast.vertices().len(), n - 1);
+                    }
                 }
             }
         }

@@ -148,14 +148,13 @@ impl<const N: usize> ConvexPolygon<N> {
     /// the first `N` hull vertices (as it always has: `tests/hull_oracle.rs`).
     pub fn update_hull(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         self.clear();
-        let tol = if points.len() <= hull::SMALL {
-            hull::monotone_chain(points, self)?
+        if points.len() <= hull::SMALL {
+            hull::monotone_chain(points, self)
         } else {
             let tol = hull::check(points)?;
             hull::gift_wrap(points, tol, self)?;
-            tol
-        };
-        self.close_checked(tol)
+            self.close_checked(tol)
+        }
     }
 
     /// Makes `self` the convex hull of `points` that the caller has in counter-clockwise
@@ -197,12 +196,63 @@ impl<const N: usize> ConvexPolygon<N> {
     /// area > `tol.area`); empties the polygon when not.
     pub(crate) fn close_checked(&mut self, tol: Tolerance) -> Result<(), ZmpError> {
         let twice_area = self.cache_edges();
+        self.area_checked(twice_area, tol)
+    }
+
+    /// `Ok` when the vertices span an area (at least 3, twice the area
+    /// `twice_area` > 2·`tol.area`); else empties the polygon.
+    fn area_checked(&mut self, twice_area: f64, tol: Tolerance) -> Result<(), ZmpError> {
         if self.len >= 3 && twice_area > 2.0 * tol.area {
             Ok(())
         } else {
             self.clear();
             Err(ZmpError::DegenerateGeometry)
         }
+    }
+
+    /// Makes the hull vertices `chain` (counter-clockwise) the polygon's, with their
+    /// edges cached in the same pass (as [`ConvexPolygon::close_checked`] would cache
+    /// them), then checks the area as it does. Errors: `TooManyVertices` beyond `N`
+    /// (the first `N` vertices kept, no edges), `DegenerateGeometry`.
+    pub(crate) fn set_hull(
+        &mut self,
+        chain: &[Vector2<f64>],
+        tol: Tolerance,
+    ) -> Result<(), ZmpError> {
+        if chain.len() > N {
+            for (slot, v) in self.vertices.iter_mut().zip(chain) {
+                *slot = *v;
+            }
+            self.len = N;
+            self.edge_count = 0;
+            return Err(ZmpError::TooManyVertices { capacity: N });
+        }
+        let Some(mut a) = chain.last().copied() else {
+            self.clear();
+            return Err(ZmpError::DegenerateGeometry);
+        };
+        // As `cache_edges`: from the closing edge on, each edge written to the next free
+        // slot and kept only when it has a length.
+        let mut twice_area = 0.0;
+        let mut m = 0;
+        for (slot, &b) in self.vertices.iter_mut().zip(chain) {
+            *slot = b;
+            twice_area += a.x * b.y - b.x * a.y;
+            let along = b - a;
+            let inv_len2 = 1.0 / along.norm_squared();
+            if let Some(e) = self.edges.get_mut(m) {
+                *e = Edge {
+                    start: a,
+                    along,
+                    inv_len2,
+                };
+            }
+            m += usize::from(inv_len2 < f64::INFINITY);
+            a = b;
+        }
+        self.len = chain.len();
+        self.edge_count = m;
+        self.area_checked(twice_area, tol)
     }
 
     /// Edge vectors and their inverse squared lengths of the vertices as they are

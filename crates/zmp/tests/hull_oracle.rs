@@ -2,8 +2,10 @@
 //! (`tests/oracle/`, kept verbatim): the same vertices to the bit, the same `Result`, and
 //! the same edge cache, seen through the signed distances of random points (to the bit),
 //! after success and after every error. Inputs: random point sets of 0–16 points with
-//! duplicates, ±0, collinear runs, NaN/∞, huge offsets with mm features; two rectangles;
-//! two 5-point feet; one rectangle counter-clockwise (the `update_hull_ccw` case).
+//! duplicates, ±0, collinear runs, NaN/∞, subnormals, huge offsets with mm features; two
+//! runs of grid points with ties between them; two rectangles; two 5-point feet; one
+//! rectangle and one foot counter-clockwise (the `update_hull_ccw` cases, the foot's
+//! often with one point inside).
 
 mod oracle;
 
@@ -37,21 +39,27 @@ fn four(probes: &[Vector2<f64>]) -> [Vector2<f64>; 4] {
     core::array::from_fn(|i| probes.get(i).copied().unwrap_or_else(Vector2::zeros))
 }
 
+/// Which entry point of the new code.
+#[derive(Clone, Copy, Debug)]
+enum Entry {
+    Hull,
+    Ccw,
+}
+
 /// The new code and the oracle on `pts`, each into a polygon that held `before` first
-/// (stale slots must not leak), general hull or the counter-clockwise short cut.
+/// (stale slots must not leak): general hull or the counter-clockwise short cut.
 fn both<const N: usize>(
     pts: &[Vector2<f64>],
     before: &[Vector2<f64>],
     probes: &[Vector2<f64>],
-    ccw: bool,
+    entry: Entry,
 ) -> (Seen, Seen) {
     let q = four(probes);
     let mut new = ConvexPolygon::<N>::default();
     let _ = new.update_hull(before);
-    let r = if ccw {
-        new.update_hull_ccw(pts)
-    } else {
-        new.update_hull(pts)
+    let r = match entry {
+        Entry::Hull => new.update_hull(pts),
+        Entry::Ccw => new.update_hull_ccw(pts),
     };
     let seen_new = (
         r.map_err(|e| e.to_string()),
@@ -60,10 +68,9 @@ fn both<const N: usize>(
     );
     let mut old = Old::<N>::default();
     let _ = old.update_hull(before);
-    let r = if ccw {
-        old.update_hull_ccw(pts)
-    } else {
-        old.update_hull(pts)
+    let r = match entry {
+        Entry::Ccw => old.update_hull_ccw(pts),
+        Entry::Hull => old.update_hull(pts),
     };
     let seen_old = (
         r.map_err(|e| e.to_string()),
@@ -80,13 +87,13 @@ fn check_all(
     before: &[Vector2<f64>],
     probes: &[Vector2<f64>],
 ) -> Result<(), TestCaseError> {
-    for ccw in [false, true] {
-        let (a, b) = both::<12>(pts, before, probes, ccw);
-        prop_assert_eq!(a, b, "N = 12, ccw = {}", ccw);
-        let (a, b) = both::<4>(pts, before, probes, ccw);
-        prop_assert_eq!(a, b, "N = 4, ccw = {}", ccw);
-        let (a, b) = both::<16>(pts, before, probes, ccw);
-        prop_assert_eq!(a, b, "N = 16, ccw = {}", ccw);
+    for entry in [Entry::Hull, Entry::Ccw] {
+        let (a, b) = both::<12>(pts, before, probes, entry);
+        prop_assert_eq!(a, b, "N = 12, {:?}", entry);
+        let (a, b) = both::<4>(pts, before, probes, entry);
+        prop_assert_eq!(a, b, "N = 4, {:?}", entry);
+        let (a, b) = both::<16>(pts, before, probes, entry);
+        prop_assert_eq!(a, b, "N = 16, {:?}", entry);
     }
     Ok(())
 }
@@ -97,7 +104,7 @@ fn coord() -> impl Strategy<Value = f64> {
     prop_oneof![
         6 => -1.0..1.0f64,
         3 => (-3i32..=3).prop_map(|k| f64::from(k) * 0.25),
-        1 => prop_oneof![Just(0.0), Just(-0.0), Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY), Just(1e-310), Just(f64::MAX)],
+        1 => prop_oneof![Just(0.0), Just(-0.0), Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY), Just(1e-310), Just(-2e-320), Just(f64::MIN_POSITIVE), Just(f64::MAX)],
         2 => (-1e-3..1e-3f64).prop_map(|d| 1e6 + d),
     ]
 }
@@ -185,7 +192,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(3000))]
 
     #[test]
-    fn random_point_sets_match_the_oracle(pts in point_set(), before in point_set(), pr in probes()) {
+    fn random_point_sets_match_the_oracle(
+        pts in point_set(), before in point_set(), pr in probes(),
+    ) {
         check_all(&pts, &before, &around(&pr, &pts))?;
     }
 
@@ -215,6 +224,76 @@ proptest! {
         let b = foot(h1 + Vector2::new(d.0, d.1), y1 + y2, len, w, m1, m5);
         let pts: Vec<_> = if one { a.to_vec() } else { a.iter().chain(&b).copied().collect() };
         check_all(&pts, &a, &around(&pr, &pts))?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6000))]
+
+    /// One foot counter-clockwise (heel right, right MT head, toe, left MT head, heel
+    /// left: the facade's `update_hull_ccw` order), the toe anywhere from behind the MT
+    /// heads' line (inside: the short cut leaves it out) to ahead of it, or on that line,
+    /// on a head, or a hair (1e-15..1e-6 of the foot) from either.
+    #[test]
+    fn one_foot_counter_clockwise_matches_the_oracle(
+        (h, yaw) in pose(), shape in (0.0..0.3f64, 0.0..0.12f64, 0.5..0.9f64, 0.4..0.8f64),
+        toe in (0.2..1.2f64, -0.5..0.5f64), kind in 0u8..5, hair in (-15.0..-6.0f64, -3.2..3.2f64),
+        pr in probes(),
+    ) {
+        let (len, w, m1, m5) = shape;
+        let [hl, hr, left, right, _] = foot(h, yaw, len, w, m1, m5);
+        let axis = Vector2::new(yaw.cos(), yaw.sin());
+        let lat = Vector2::new(-axis.y, axis.x);
+        let off = Vector2::new(hair.1.cos(), hair.1.sin()) * (10f64.powf(hair.0) * len);
+        let mid = (left + right) * 0.5;
+        let t = match kind {
+            0 => h + axis * (toe.0 * len) + lat * (toe.1 * w),
+            1 => mid,
+            2 => left,
+            3 => left + off,
+            _ => mid + off,
+        };
+        let pts = [hr, right, t, left, hl];
+        check_all(&pts, &[], &around(&pr, &pts))?;
+        // And turned round, so that another point comes first.
+        let turned = [t, left, hl, hr, right];
+        check_all(&turned, &pts, &around(&pr, &turned))?;
+    }
+}
+
+/// A grid coordinate: equal values across the runs are common, ±0 among them.
+fn grid() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        4 => (-2i32..=2).prop_map(|k| f64::from(k) * 0.25),
+        1 => Just(-0.0),
+        1 => Just(f64::NAN),
+    ]
+}
+
+/// Sorted by (x, y) (ties keep their order), as a foot's points nearly are.
+fn sorted(mut v: Vec<Vector2<f64>>) -> Vec<Vector2<f64>> {
+    v.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    v
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// Two runs, each sorted or not, with ties between them (which run's point comes
+    /// first decides the vertex bits for ±0).
+    #[test]
+    fn two_runs_with_ties_match_the_oracle(
+        a in proptest::collection::vec((grid(), grid()), 0..=9),
+        b in proptest::collection::vec((grid(), grid()), 0..=9),
+        sort in (any::<bool>(), any::<bool>()), pr in probes(),
+    ) {
+        let run = |v: &[(f64, f64)], s: bool| {
+            let v: Vec<_> = v.iter().map(|&(x, y)| Vector2::new(x, y)).collect();
+            if s { sorted(v) } else { v }
+        };
+        let (a, b) = (run(&a, sort.0), run(&b, sort.1));
+        let pts: Vec<_> = a.iter().chain(&b).copied().collect();
+        check_all(&pts, &b, &around(&pr, &pts))?;
     }
 }
 
