@@ -196,8 +196,14 @@ impl Sample {
         }
         let mut sum = Vector2::zeros();
         let mut fz = 0.0;
-        for p in self.plates.iter().flatten() {
-            if p.force.z > min_force && p.cop.x.is_finite() && p.cop.y.is_finite() {
+        // Over the slots rather than `iter().flatten()`: a loop of known length over an
+        // array unrolls; the flattening adapter's loop does not.
+        for p in &self.plates {
+            if let Some(p) = p
+                && p.force.z > min_force
+                && p.cop.x.is_finite()
+                && p.cop.y.is_finite()
+            {
                 sum += p.cop * p.force.z;
                 fz += p.force.z;
             }

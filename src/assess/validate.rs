@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 use poise_saddle::{Quantity, SaddleError};
 
-use crate::sample::Sample;
+use crate::sample::{FootSample, PlateSample, Sample};
 use crate::verdict::{Input, Reason};
 
 fn finite3(v: &Vector3<f64>) -> bool {
@@ -18,21 +18,38 @@ fn sum3_opt(v: &Option<Vector3<f64>>) -> f64 {
     v.as_ref().map_or(0.0, sum3)
 }
 
+/// The sum of a foot's marker points: all four present is the usual case, tested at
+/// once (one branch, not one per point).
+#[inline(always)]
+fn foot_sum(f: &FootSample) -> f64 {
+    if let (Some(h), Some(m1), Some(m5), Some(t)) = (&f.heel, &f.mt1, &f.mt5, &f.toe) {
+        (sum3(h) + sum3(m1)) + (sum3(m5) + sum3(t))
+    } else {
+        (sum3_opt(&f.heel) + sum3_opt(&f.mt1)) + (sum3_opt(&f.mt5) + sum3_opt(&f.toe))
+    }
+}
+
+fn plate_sum(p: &Option<PlateSample>) -> f64 {
+    p.as_ref().map_or(0.0, |p| sum3(&p.force))
+}
+
 /// Sum of every number the assessment reads: finite exactly when all of them are,
 /// except for overflow of huge finite values, which the slow path then sorts out.
-/// Summed in independent groups so the additions do not form one long dependency chain.
+/// Summed in independent groups so the additions do not form one long dependency chain;
+/// the plates one by one (a loop over the slots costs more than the four sums).
+///
+/// Out of line: inside the per-sample block its ~60 loads compete for registers with
+/// everything else live there, and the sample's address and the partial sums are
+/// spilled and reloaded around them; on its own it runs from registers.
+#[inline(never)]
 fn checksum(s: &Sample) -> f64 {
     let [l, r] = &s.feet;
     let body = sum3(&s.com) + sum3_opt(&s.com_velocity) + sum3_opt(&s.com_acceleration);
     let cops = sum3(&l.cop) + sum3(&r.cop);
-    let foot = |f: &crate::sample::FootSample| {
-        (sum3_opt(&f.heel) + sum3_opt(&f.mt1)) + (sum3_opt(&f.mt5) + sum3_opt(&f.toe))
-    };
-    let mut plates = s.cop.map_or(0.0, |c| c.x + c.y);
-    for p in s.plates.iter().flatten() {
-        plates += sum3(&p.force);
-    }
-    (body + cops) + (foot(l) + foot(r)) + plates
+    let [p0, p1, p2, p3] = &s.plates;
+    let cop = s.cop.map_or(0.0, |c| c.x + c.y);
+    let plates = (plate_sum(p0) + plate_sum(p1)) + (plate_sum(p2) + plate_sum(p3));
+    (body + cops) + (foot_sum(l) + foot_sum(r)) + (cop + plates)
 }
 
 /// Checks the parts of `s` every assessment needs.

@@ -27,7 +27,53 @@ pub struct SwingFoot {
 /// # Errors
 /// Non-finite points, a negative or non-finite `step_width`, a non-positive
 /// `max_step_length`.
+#[inline]
 pub fn swing_foot_x(
+    stance: Vector2<f64>,
+    com_xy: Vector2<f64>,
+    step_width: f64,
+    max_step_length: f64,
+) -> Result<SwingFoot, SaddleError> {
+    let delta = com_xy - stance;
+    let (dx, ady) = (delta.x, delta.y.abs());
+    // One quick test for every check below (a sum is finite only if every term is; an
+    // overflow of finite terms only sends a good input to the checks): the per-sample
+    // caller is then one straight block, and the errors are those of checking first.
+    let sum = (stance.x + stance.y) + (com_xy.x + com_xy.y) + (step_width + max_step_length);
+    let plainly_good =
+        (sum + (dx + ady)).is_finite() & (step_width >= 0.0) & (max_step_length > 0.0);
+    if !plainly_good {
+        return swing_foot_checked(stance, com_xy, step_width, max_step_length);
+    }
+    Ok(swing_foot_of(
+        stance.x,
+        dx,
+        ady,
+        step_width,
+        max_step_length,
+    ))
+}
+
+/// Eq. 7 from checked inputs: x_stance, Δx, |Δy| (m), d_SW (m) and the maximum (m).
+#[inline(always)]
+fn swing_foot_of(x_stance: f64, dx: f64, ady: f64, step_width: f64, max: f64) -> SwingFoot {
+    let (offset, clamped) = if dx == 0.0 {
+        (0.0, ady == 0.0)
+    } else if step_width * dx.abs() <= max * ady {
+        (step_width * dx / ady, false)
+    } else {
+        (if dx > 0.0 { max } else { -max }, true)
+    };
+    SwingFoot {
+        x: x_stance + offset,
+        clamped,
+    }
+}
+
+/// [`swing_foot_x`] with its checks in order, on the cold path.
+#[cold]
+#[inline(never)]
+fn swing_foot_checked(
     stance: Vector2<f64>,
     com_xy: Vector2<f64>,
     step_width: f64,
@@ -47,18 +93,7 @@ pub fn swing_foot_x(
     if !(dx.is_finite() && ady.is_finite()) {
         return Err(SaddleError::OutOfRange(Quantity::ComPosition));
     }
-    // Compare before dividing: |d_SW Δx/Δy| ≤ max ⇔ d_SW|Δx| ≤ max|Δy| (no 0/0).
-    let (offset, clamped) = if dx == 0.0 {
-        (0.0, ady == 0.0)
-    } else if step_width * dx.abs() <= max * ady {
-        (step_width * dx / ady, false)
-    } else {
-        (if dx > 0.0 { max } else { -max }, true)
-    };
-    Ok(SwingFoot {
-        x: stance.x + offset,
-        clamped,
-    })
+    Ok(swing_foot_of(stance.x, dx, ady, step_width, max))
 }
 
 #[cfg(test)]
@@ -96,5 +131,44 @@ mod tests {
         let s = swing_foot_x(Vector2::new(0.0, 0.05), Vector2::new(0.0, 0.05), 0.1, 0.8).unwrap();
         assert_eq!((s.x, s.clamped), (0.0, true));
         assert!(swing_foot_x(Vector2::new(0.0, f64::NAN), Vector2::zeros(), 0.1, 0.8).is_err());
+    }
+
+    #[test]
+    fn quick_test_path_is_the_checked_path() {
+        // The one-sum quick test must give exactly what the checks in order give: every
+        // combination of ordinary, zero, negative, huge (the sum overflows) and
+        // non-finite values, compared against the checked path itself.
+        let vals = [
+            0.0,
+            -0.0,
+            0.05,
+            -0.3,
+            1.0,
+            1e308,
+            -1e308,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut n = 0;
+        for &a in &vals {
+            for &b in &vals {
+                for &c in &vals {
+                    for &(w, m) in &[(0.1, 0.8), (0.0, 0.8), (-0.1, 0.8), (0.1, 0.0), (a, b)] {
+                        let (stance, com) = (Vector2::new(a, 0.05), Vector2::new(b, c));
+                        let fast = swing_foot_x(stance, com, w, m);
+                        let slow = swing_foot_checked(stance, com, w, m);
+                        match (fast, slow) {
+                            (Ok(f), Ok(s)) => {
+                                assert_eq!((f.x.to_bits(), f.clamped), (s.x.to_bits(), s.clamped));
+                            }
+                            (f, s) => assert_eq!(f, s, "{a} {b} {c} {w} {m}"),
+                        }
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(n, 5000);
     }
 }
