@@ -233,15 +233,18 @@ proptest! {
     /// One foot counter-clockwise (heel right, right MT head, toe, left MT head, heel
     /// left: the facade's `update_hull_ccw` order), the toe anywhere from behind the MT
     /// heads' line (inside: the short cut leaves it out) to ahead of it, or on that line,
-    /// on a head, or a hair (1e-15..1e-6 of the foot) from either.
+    /// on a head, or a hair (1e-15..1e-6 of the foot) from either; the right head moved
+    /// in, often inside too (two left out).
     #[test]
     fn one_foot_counter_clockwise_matches_the_oracle(
         (h, yaw) in pose(), shape in (0.0..0.3f64, 0.0..0.12f64, 0.5..0.9f64, 0.4..0.8f64),
         toe in (0.2..1.2f64, -0.5..0.5f64), kind in 0u8..5, hair in (-15.0..-6.0f64, -3.2..3.2f64),
-        pr in probes(),
+        inward in prop_oneof![Just(0.0), 0.0..0.8f64], pr in probes(),
     ) {
         let (len, w, m1, m5) = shape;
         let [hl, hr, left, right, _] = foot(h, yaw, len, w, m1, m5);
+        // The right MT head moved in towards the heel (inside the others when far enough).
+        let right = right + (h - right) * inward;
         let axis = Vector2::new(yaw.cos(), yaw.sin());
         let lat = Vector2::new(-axis.y, axis.x);
         let off = Vector2::new(hair.1.cos(), hair.1.sin()) * (10f64.powf(hair.0) * len);
