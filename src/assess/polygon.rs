@@ -27,23 +27,35 @@ pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 /// module's docs), the polygon [`crate::Assessor`] measures `zmp_margin`, `cop_margin` and
 /// `capture_margin` to. Allocation-free; leaves no vertices when the points span no area.
 pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
-    let mut pts = [Vector2::zeros(); 10];
-    let mut n = 0;
+    let mut runs = [([Vector2::zeros(); 5], 0); 2];
     let mut feet = 0;
     // The last loaded foot is the left one (its MT1 head is on the right of its axis).
     let mut left = false;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
     for (i, f) in s.feet.iter().enumerate() {
-        let loaded = f.contact.loaded().unwrap_or(!any_known);
-        if loaded {
+        if f.contact.loaded().unwrap_or(!any_known) {
+            if let Some(run) = runs.get_mut(feet) {
+                *run = foot_points(f, subject);
+            }
             feet += 1;
             left = i == 0;
-            let (points, count) = foot_points(f, subject);
-            for &p in points.iter().take(count) {
-                if let Some(slot) = pts.get_mut(n) {
-                    *slot = p;
-                    n += 1;
-                }
+        }
+    }
+    // Two feet, the second wholly behind the first (every x smaller, as in half the
+    // double supports of a walk): it goes first, so that the hull's insertion sort finds
+    // the points nearly in order. No point of one then equals one of the other, so the
+    // sorted order, and the hull, are the same bit for bit.
+    let [first, second] = &mut runs;
+    if feet == 2 && behind(second, first) {
+        core::mem::swap(first, second);
+    }
+    let mut pts = [Vector2::zeros(); 10];
+    let mut n = 0;
+    for (points, count) in runs.iter().take(feet) {
+        for &p in points.iter().take(*count) {
+            if let Some(slot) = pts.get_mut(n) {
+                *slot = p;
+                n += 1;
             }
         }
     }
@@ -76,6 +88,19 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     } else {
         support.update_hull(pts)
     };
+}
+
+/// Every x of the points `b` below every x of `a` (NaNs are passed over: the hull of
+/// points with one is an error in any order).
+fn behind(b: &([Vector2<f64>; 5], usize), a: &([Vector2<f64>; 5], usize)) -> bool {
+    let (mut max_b, mut min_a) = (f64::NEG_INFINITY, f64::INFINITY);
+    for p in b.0.iter().take(b.1) {
+        max_b = if p.x > max_b { p.x } else { max_b };
+    }
+    for p in a.0.iter().take(a.1) {
+        min_a = if p.x < min_a { p.x } else { min_a };
+    }
+    max_b < min_a
 }
 
 /// The ground points of one foot and how many there are (5 with markers, 4 without), in
