@@ -147,6 +147,17 @@ impl Assessor {
             return Err(Reason::MissingMarker(role));
         }
         validate::sample(s, self.settings.max_speed)?;
+        // The two calls of the per-sample path first, while no number is live: every
+        // value live across a call is spilled and reloaded (on every sample, where LLVM
+        // puts the spills). Both depend on the sample and the subject only; on a sample
+        // rejected below they are wasted, which does not change its verdict.
+        let mut support = SupportPolygon::default();
+        polygon::support_polygon(&mut support, s, &self.subject);
+        // The heel-strike extension calls libm's sine.
+        let (h_left, h_right) = (
+            self.leg_length(s, Side::Left),
+            self.leg_length(s, Side::Right),
+        );
         let velocity = self.velocity(s)?;
         let left = s.feet[0].cop.xy();
         let right = s.feet[1].cop.xy();
@@ -158,8 +169,8 @@ impl Assessor {
         let input = SaddleInput {
             left,
             right,
-            h_left: self.leg_length(s, Side::Left),
-            h_right: self.leg_length(s, Side::Right),
+            h_left,
+            h_right,
             com: s.com,
             com_velocity: velocity,
             mass: self.subject.mass,
@@ -184,8 +195,6 @@ impl Assessor {
                 *m = sign * (f.cop.y - state.xcom.y);
             }
         }
-        let mut support = SupportPolygon::default();
-        polygon::support_polygon(&mut support, s, &self.subject);
         classify::finish(self, s, &state, velocity, &support, v);
         Ok(())
     }
