@@ -27,36 +27,34 @@ pub type SupportPolygon = ConvexPolygon<MAX_VERTICES>;
 /// module's docs), the polygon [`crate::Assessor`] measures `zmp_margin`, `cop_margin` and
 /// `capture_margin` to. Allocation-free; leaves no vertices when the points span no area.
 pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subject) {
-    let mut runs = [([Vector2::zeros(); 5], 0); 2];
+    let mut pts = [Vector2::zeros(); 10];
+    let mut n = 0;
     let mut feet = 0;
     // The last loaded foot is the left one (its MT1 head is on the right of its axis).
     let mut left = false;
     let any_known = s.feet.iter().any(|f| f.contact.loaded().is_some());
     for (i, f) in s.feet.iter().enumerate() {
         if f.contact.loaded().unwrap_or(!any_known) {
-            if let Some(run) = runs.get_mut(feet) {
-                *run = foot_points(f, subject);
+            let (points, count) = foot_points(f, subject);
+            // All five slots (a rectangle's fifth is overwritten or not read).
+            for (slot, p) in pts.get_mut(n..).unwrap_or(&mut []).iter_mut().zip(points) {
+                *slot = p;
             }
+            n += count;
             feet += 1;
             left = i == 0;
         }
     }
-    // Two feet, the second wholly behind the first (every x smaller, as in half the
-    // double supports of a walk): it goes first, so that the hull's insertion sort finds
-    // the points nearly in order. No point of one then equals one of the other, so the
-    // sorted order, and the hull, are the same bit for bit.
-    let [first, second] = &mut runs;
-    if feet == 2 && behind(second, first) {
-        core::mem::swap(first, second);
-    }
-    let mut pts = [Vector2::zeros(); 10];
-    let mut n = 0;
-    for (points, count) in runs.iter().take(feet) {
-        for &p in points.iter().take(*count) {
-            if let Some(slot) = pts.get_mut(n) {
-                *slot = p;
-                n += 1;
-            }
+    // Two feet with markers, the second wholly behind the first (every x smaller, as in
+    // half the double supports of a walk): it goes first, so that the hull's insertion
+    // sort finds the points nearly in order. No point of one then equals one of the
+    // other, so the sorted order, and the hull, are the same bit for bit.
+    if n == 10
+        && let Some((first, second)) = pts.split_at_mut_checked(5)
+        && behind(second, first)
+    {
+        for (a, b) in first.iter_mut().zip(second) {
+            core::mem::swap(a, b);
         }
     }
     let pts = pts.get(..n).unwrap_or(&[]);
@@ -67,8 +65,8 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
         support.update_hull_ccw(&[*back_right, *front_right, *front_left, *back_left])
     } else if let (1, [heel_left, heel_right, mt1, mt5, toe]) = (feet, pts) {
         // Heel right, the MT head on the right, toe, the other head, heel left. (On the
-        // treadmill trial 72 % of these are not convex, the toe marker — at MT2 — inside
-        // the other four: the short cut leaves a point clearly inside out, and takes the
+        // treadmill trial the toe or the MT1 head is inside the other four in 42 % of
+        // the samples: the short cut leaves a point clearly inside out, and takes the
         // general hull for anything less clear.)
         let (right, other) = if left { (mt1, mt5) } else { (mt5, mt1) };
         let mut outline = [*heel_right, *right, *toe, *other, *heel_left];
@@ -92,12 +90,12 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
 
 /// Every x of the points `b` below every x of `a` (NaNs are passed over: the hull of
 /// points with one is an error in any order).
-fn behind(b: &([Vector2<f64>; 5], usize), a: &([Vector2<f64>; 5], usize)) -> bool {
+fn behind(b: &[Vector2<f64>], a: &[Vector2<f64>]) -> bool {
     let (mut max_b, mut min_a) = (f64::NEG_INFINITY, f64::INFINITY);
-    for p in b.0.iter().take(b.1) {
+    for p in b {
         max_b = if p.x > max_b { p.x } else { max_b };
     }
-    for p in a.0.iter().take(a.1) {
+    for p in a {
         min_a = if p.x < min_a { p.x } else { min_a };
     }
     max_b < min_a
