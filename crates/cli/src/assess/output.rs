@@ -111,6 +111,9 @@ capture_margin,zmp_x,zmp_y,zmp_margin,cop_x,cop_y,cop_margin,mos_ml_left,mos_ml_
 struct Buffers {
     bytes: Vec<u8>,
     reason: String,
+    /// The reason whose text `reason` holds (`None`: a note, or nothing yet): a run of
+    /// verdicts with one reason writes its text once.
+    reason_of: Option<poise::Reason>,
     scene: SceneWriter,
 }
 
@@ -243,8 +246,13 @@ impl Sink for Outputs {
             Some(n) => {
                 b.reason.clear();
                 b.reason.push_str(n);
+                b.reason_of = None;
             }
-            None => write_reason(v.reason, &mut b.reason),
+            None if b.reason_of == Some(v.reason) => {}
+            None => {
+                write_reason(v.reason, &mut b.reason);
+                b.reason_of = Some(v.reason);
+            }
         }
         let reason = b.reason.as_str();
         self.summary.verdict(log_ns, v, reason);

@@ -17,6 +17,7 @@ use poise::{Sample, Subject, Verdict, VerdictClass};
 use serde::Serialize;
 
 mod cdr;
+mod cdr_cache;
 mod json;
 #[cfg(test)]
 mod tests;
@@ -24,6 +25,7 @@ mod tests;
 pub use cdr::{DecodedEntity, SCENE_UPDATE_CDR, SCENE_UPDATE_ROS2MSG, decode as decode_cdr};
 
 use super::geometry::{bos_outline, saddle_frame, support_polygon};
+#[cfg(test)]
 use crate::cdr::CdrWriter;
 use crate::schema::Time;
 use crate::verdict::VerdictEncoding;
@@ -279,14 +281,14 @@ pub fn scene_channel(
 pub struct SceneWriter {
     /// CDR (`foxglove_msgs/msg/SceneUpdate`) or JSON (`foxglove.SceneUpdate`).
     encoding: VerdictEncoding,
-    cdr: CdrWriter,
+    cdr: cdr_cache::CdrScenes,
     spheres: Vec<SpherePrim>,
     feet: Vec<Xyz>,
     bos: Vec<Xyz>,
     support: Vec<Xyz>,
     outline: Vec<Vector2<f64>>,
     styles: json::Styles,
-    /// Tests: the same update by serde_json, to compare.
+    /// Tests: the same update by serde_json (JSON) or by the full CDR encoder, to compare.
     #[cfg(test)]
     check: Option<Vec<u8>>,
 }
@@ -322,18 +324,32 @@ impl SceneWriter {
     ) -> serde_json::Result<()> {
         let rgb = class_rgb(v.class);
         let ground = |p: [f64; 2]| [p[0], p[1], 0.0];
+        // Bit k: the k-th of the nine spheres is drawn (part of the CDR scene's shape).
+        let mut drawn = 0u16;
+        let mut add = |spheres: &mut Vec<SpherePrim>, k: u16, s: Option<SpherePrim>| {
+            if let Some(s) = s {
+                spheres.push(s);
+                drawn |= 1 << k;
+            }
+        };
         self.spheres.clear();
         self.feet.clear();
         self.bos.clear();
         self.support.clear();
         if let Some(s) = sample {
-            self.spheres
-                .extend(sphere([s.com.x, s.com.y, s.com.z], 0.06, rgb));
-            self.spheres
-                .extend(sphere([s.com.x, s.com.y, 0.0], 0.03, rgb));
+            add(
+                &mut self.spheres,
+                0,
+                sphere([s.com.x, s.com.y, s.com.z], 0.06, rgb),
+            );
+            add(
+                &mut self.spheres,
+                1,
+                sphere([s.com.x, s.com.y, 0.0], 0.03, rgb),
+            );
             let feet = s.feet.map(|f| [f.cop.x, f.cop.y, 0.0]);
-            for p in &feet {
-                self.spheres.extend(sphere(*p, 0.03, [0.2, 0.2, 0.2]));
+            for (k, p) in (2..).zip(&feet) {
+                add(&mut self.spheres, k, sphere(*p, 0.03, [0.2, 0.2, 0.2]));
             }
             if feet.iter().flatten().all(|c| c.is_finite()) {
                 self.feet
@@ -355,16 +371,20 @@ impl SceneWriter {
                     .extend(vs.iter().chain(vs.first()).map(|p| Xyz::ground(*p)));
             }
         }
-        self.spheres
-            .extend(sphere(ground(v.xcom), 0.05, [0.55, 0.1, 0.6]));
-        self.spheres
-            .extend(sphere(ground(v.zmp), 0.03, SUPPORT_RGB));
-        self.spheres
-            .extend(sphere(ground(v.cop), 0.03, [0.0, 0.0, 0.0]));
-        self.spheres
-            .extend(sphere(ground(v.saddle_point), 0.025, [1.0, 1.0, 1.0]));
-        self.spheres
-            .extend(sphere(ground(v.step_target), 0.04, [0.84, 0.15, 0.16]));
+        let sp = &mut self.spheres;
+        add(sp, 4, sphere(ground(v.xcom), 0.05, [0.55, 0.1, 0.6]));
+        add(sp, 5, sphere(ground(v.zmp), 0.03, SUPPORT_RGB));
+        add(sp, 6, sphere(ground(v.cop), 0.03, [0.0, 0.0, 0.0]));
+        add(
+            sp,
+            7,
+            sphere(ground(v.saddle_point), 0.025, [1.0, 1.0, 1.0]),
+        );
+        add(
+            sp,
+            8,
+            sphere(ground(v.step_target), 0.04, [0.84, 0.15, 0.16]),
+        );
         let class = crate::verdict::class_name(v.class);
         let entity = |id, spheres, lines| Entity {
             timestamp: Time::from_nanos(log_ns),
@@ -407,15 +427,26 @@ impl SceneWriter {
         };
         match self.encoding {
             VerdictEncoding::Cdr => {
-                cdr::update(&update, &mut self.cdr);
-                out.extend_from_slice(self.cdr.bytes());
+                let shape = cdr_cache::Shape {
+                    class,
+                    spheres: drawn,
+                    points: [self.feet.len(), self.bos.len(), self.support.len()],
+                };
+                self.cdr.write(&update, shape, out);
             }
             VerdictEncoding::Json => json::update(&update, out, &mut self.styles),
         }
         #[cfg(test)]
-        if let Some(serde) = self.check.as_mut() {
-            serde.clear();
-            serde_json::to_writer(serde, &update)?;
+        if let Some(check) = self.check.as_mut() {
+            check.clear();
+            match self.encoding {
+                VerdictEncoding::Cdr => {
+                    let mut w = CdrWriter::default();
+                    cdr::update(&update, &mut w);
+                    check.extend_from_slice(w.bytes());
+                }
+                VerdictEncoding::Json => serde_json::to_writer(check, &update)?,
+            }
         }
         Ok(())
     }

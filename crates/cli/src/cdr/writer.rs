@@ -14,13 +14,20 @@ impl CdrWriter {
         self
     }
 
+    /// Pads with zeros to a multiple of `n` (a power of two, at most 8) counted from the
+    /// end of the header: 8 zero bytes appended in one fixed-size store, then cut back
+    /// (no variable-length fill or copy call per field).
+    #[inline(always)]
     fn align(&mut self, n: usize) {
-        let body = self.buf.len() - 4;
-        let pad = body.next_multiple_of(n) - body;
-        self.buf.resize(self.buf.len() + pad, 0);
+        let body = self.buf.len().wrapping_sub(4);
+        let pad = body.wrapping_neg() & (n - 1);
+        let keep = self.buf.len() + pad;
+        self.buf.extend_from_slice(&[0u8; 8]);
+        self.buf.truncate(keep);
     }
 
     /// A `uint32`.
+    #[inline]
     pub fn u32(&mut self, v: u32) -> &mut Self {
         self.align(4);
         self.buf.extend_from_slice(&v.to_le_bytes());
@@ -28,6 +35,7 @@ impl CdrWriter {
     }
 
     /// An `int32`.
+    #[inline]
     pub fn i32(&mut self, v: i32) -> &mut Self {
         self.align(4);
         self.buf.extend_from_slice(&v.to_le_bytes());
@@ -35,6 +43,7 @@ impl CdrWriter {
     }
 
     /// A `float64`.
+    #[inline]
     pub fn f64(&mut self, v: f64) -> &mut Self {
         self.align(8);
         self.buf.extend_from_slice(&v.to_le_bytes());
@@ -42,32 +51,33 @@ impl CdrWriter {
     }
 
     /// Consecutive `float64`s (a fixed array, or several fields in a row): aligned once,
-    /// then written in one copy.
+    /// room made once, then one 8-byte store each.
+    #[inline]
     pub fn f64s(&mut self, v: &[f64]) -> &mut Self {
         self.align(8);
-        let start = self.buf.len();
-        self.buf.resize(start + v.len() * 8, 0);
-        if let Some(out) = self.buf.get_mut(start..) {
-            for (b, x) in out.chunks_exact_mut(8).zip(v) {
-                b.copy_from_slice(&x.to_le_bytes());
-            }
+        self.buf.reserve(v.len() * 8);
+        for x in v {
+            self.buf.extend_from_slice(&x.to_le_bytes());
         }
         self
     }
 
     /// A `uint8`.
+    #[inline]
     pub fn u8(&mut self, v: u8) -> &mut Self {
         self.buf.push(v);
         self
     }
 
     /// A `bool`.
+    #[inline]
     pub fn bool(&mut self, v: bool) -> &mut Self {
         self.buf.push(u8::from(v));
         self
     }
 
     /// A `string` (length with the NUL, bytes, NUL).
+    #[inline]
     pub fn string(&mut self, s: &str) -> &mut Self {
         self.u32(u32::try_from(s.len() + 1).unwrap_or(u32::MAX));
         self.buf.extend_from_slice(s.as_bytes());
@@ -83,6 +93,7 @@ impl CdrWriter {
     }
 
     /// Three `float64`.
+    #[inline]
     pub fn vec3(&mut self, v: [f64; 3]) -> &mut Self {
         self.f64(v[0]).f64(v[1]).f64(v[2])
     }
@@ -98,5 +109,10 @@ impl CdrWriter {
     #[must_use]
     pub fn bytes(&self) -> &[u8] {
         &self.buf
+    }
+
+    /// The message so far, to overwrite fields in place (its length stays).
+    pub fn bytes_mut(&mut self) -> &mut [u8] {
+        &mut self.buf
     }
 }

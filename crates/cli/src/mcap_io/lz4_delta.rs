@@ -22,11 +22,17 @@
 //! back) are one stretch, so batches and runs cross record boundaries; a run reaching a
 //! batch's end runs on word by word. Runs under [`MIN_RUN`] bytes stay literals; the
 //! common sequence (≤ 64 literals) is written with fixed-size stores
-//! ([`super::lz4_seq::Sink::sequence`]). Records without a same-length candidate (the
-//! JSON scene, whose numbers change width; a channel's first message; schemas and
-//! channels) take liblz4's own method instead: a hash table (of 5 bytes) of earlier
-//! positions of such records (so mostly the channel's previous record), matches of at
-//! least 4 bytes, misses stepping faster the longer they run.
+//! ([`super::lz4_seq::Sink::sequence`]). A long record (over 512 bytes) without a
+//! same-length candidate (a CDR scene whose outline or polygon has another point count)
+//! is matched word by word against the channel's latest record all the same, as far as
+//! its batches still find agreeing words (the fields before the first one that moved),
+//! and hashed from there ([`Match::Shifted`]: `poise assess` of 2·10⁴ generated CDR
+//! samples, callgrind, no LTO: `flush_chunk` −41 instructions per verdict, 4,688,218 →
+//! 4,701,240 bytes, +0.3 %). Records without a candidate (the JSON
+//! scene, whose numbers change width; a short record of a new length; a channel's first
+//! message; schemas and channels) take liblz4's own method instead: a hash table (of 5
+//! bytes) of earlier positions of such records (so mostly the channel's previous
+//! record), matches of at least 4 bytes, misses stepping faster the longer they run.
 //!
 //! **Why the output is correct.** Every match is emitted only over bytes compared equal
 //! at its distance, with `1 ≤ d ≤ 65 535` and its source inside the same block, so each
@@ -83,28 +89,37 @@ struct Recent {
     len: u64,
 }
 
-/// A channel's latest records of distinct lengths (round robin).
+/// A channel's latest records of distinct lengths (round robin), and its latest record.
 #[derive(Clone, Copy, Debug, Default)]
 struct Channel {
     ways: [Recent; WAYS],
     next: usize,
+    /// Start + 1 of the channel's latest record, of any length (0: none).
+    last: usize,
 }
 
 impl Channel {
     /// Remembers the record at `at` of `len` bytes; returns the start of the record it
-    /// replaces, the latest remembered one of that length (its candidate), if any.
+    /// replaces, the latest remembered one of that length (its candidate), if any, else
+    /// `Err` of the start of the channel's latest record of another length, if any.
     /// Records of a new length take the ways round robin.
-    fn take(&mut self, at: usize, len: u64) -> Option<usize> {
+    fn take(&mut self, at: usize, len: u64) -> Result<usize, Option<usize>> {
+        let last = std::mem::replace(&mut self.last, at + 1).checked_sub(1);
         let hit = self.ways.iter().position(|r| r.at != 0 && r.len == len);
         let slot = hit.unwrap_or_else(|| {
             let k = self.next;
             self.next = (k + 1) % WAYS;
             k
         });
-        let r = self.ways.get_mut(slot)?;
+        let Some(r) = self.ways.get_mut(slot) else {
+            return Err(last);
+        };
         let before = r.at;
         *r = Recent { at: at + 1, len };
-        hit.map(|_| before - 1)
+        match hit {
+            Some(_) => Ok(before - 1),
+            None => Err(last),
+        }
     }
 }
 
@@ -138,7 +153,9 @@ impl RecordLz4 {
         let bound = lz4_seq::bound(block_max.min(records.len()));
         let need = FRAME_HEADER.len() + blocks * (4 + bound) + 4;
         if out.len() < need {
-            out.resize(need, 0);
+            // Scratch (its old bytes are not needed): a fresh zeroed allocation comes from
+            // the allocator's zeroed pages instead of a fill of the whole buffer.
+            *out = vec![0; need];
         }
         self.table.resize(1 << HASH_BITS, 0);
         self.channels
@@ -165,8 +182,20 @@ impl RecordLz4 {
             // then cross record boundaries without starting over.
             let mut stretch: Option<(usize, usize, usize)> = None; // (from, to, distance)
             while next < end {
-                let (stop, d) = record(&mut self.channels, records, next, start);
+                let (stop, found) = record(&mut self.channels, records, next, start);
                 let (s, e) = (next - start, stop.min(end) - start);
+                let d = match found {
+                    Some(Match::Same(d)) => Some(d),
+                    Some(Match::Shifted(d)) => {
+                        if let Some((from, to, sd)) = stretch.take() {
+                            enc.segment(from, to, Some(sd));
+                        }
+                        enc.shifted(s, e, d);
+                        next = stop;
+                        continue;
+                    }
+                    None => None,
+                };
                 match (stretch, d) {
                     (Some((from, to, sd)), Some(d)) if sd == d && to == s => {
                         stretch = Some((from, e, d));
@@ -195,15 +224,16 @@ impl RecordLz4 {
     }
 }
 
-/// The record at `at`: its end (clamped to the chunk) and the distance back to its
-/// candidate, the channel's latest earlier record of the same length (`None`: none, or
-/// not in the block starting at `block`, or beyond [`MAX_OFFSET`]).
+/// The record at `at`: its end (clamped to the chunk) and how to match it: against the
+/// channel's latest earlier record of the same length, or (long records) of another
+/// length (`None`: none, or not in the block starting at `block`, or beyond
+/// [`MAX_OFFSET`]).
 fn record(
     channels: &mut Vec<Channel>,
     records: &[u8],
     at: usize,
     block: usize,
-) -> (usize, Option<usize>) {
+) -> (usize, Option<Match>) {
     let head = records.get(at..).and_then(<[u8]>::first_chunk::<11>);
     let Some(head) = head else {
         return (records.len(), None);
@@ -227,12 +257,30 @@ fn record(
     let Some(state) = channels.get_mut(channel) else {
         return (stop, None);
     };
-    let d = state
-        .take(at, len)
-        .filter(|&from| from >= block && at - from <= MAX_OFFSET)
-        .map(|from| at - from);
+    let near = |from: usize| (from >= block && at - from <= MAX_OFFSET).then(|| at - from);
+    let d = match state.take(at, len) {
+        Ok(from) => near(from).map(Match::Same),
+        // A long record of a new length (a scene with another point count) against the
+        // channel's latest one: the same layout up to the first field that moved.
+        Err(Some(from)) if stop - at > SHIFTED_MIN => near(from).map(Match::Shifted),
+        Err(_) => None,
+    };
     (stop, d)
 }
+
+/// How a record is matched against its channel's earlier record `d` bytes back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Match {
+    /// Of the same length: word by word, throughout.
+    Same(usize),
+    /// Of another length: word by word while most batches still find agreeing words
+    /// (the fields before the first that moved), then LZ4's hash search.
+    Shifted(usize),
+}
+
+/// Shortest record matched as [`Match::Shifted`], bytes: one batch of 64 words; a
+/// shorter record is hashed whole.
+const SHIFTED_MIN: usize = 64 * 8;
 
 /// Independent blocks of up to 4 MiB ([`BLOCK_MAX`]), no checksums.
 const FRAME_HEADER: [u8; 7] = lz4_frame_header(LZ4_BD_4MIB);
@@ -318,8 +366,19 @@ impl Block<'_> {
     /// there, else through the hash table.
     fn segment(&mut self, s: usize, e: usize, d: Option<usize>) {
         match d {
-            Some(d) if (1..=MAX_OFFSET).contains(&d) => self.words(s, e, d),
+            Some(d) if (1..=MAX_OFFSET).contains(&d) => self.words(s, e, d, false),
             _ => self.hashed(s, e),
+        }
+    }
+
+    /// A [`Match::Shifted`] record `s..e` against the record `d` back: the word path
+    /// while its batches find agreeing words, the hash search from the first batch that
+    /// does not (the record's layout moved there).
+    fn shifted(&mut self, s: usize, e: usize, d: usize) {
+        if (1..=MAX_OFFSET).contains(&d) {
+            self.words(s, e, d, true);
+        } else {
+            self.hashed(s, e);
         }
     }
 
@@ -369,7 +428,7 @@ impl Block<'_> {
     /// each run of equal words is one match, widened bytewise at both ends (the
     /// differing words' agreeing top or bottom bytes, through their XOR) and run on
     /// past the batch when it reaches its end.
-    fn words(&mut self, s: usize, e: usize, d: usize) {
+    fn words(&mut self, s: usize, e: usize, d: usize, shifted: bool) {
         let src = self.src;
         let n = src.len();
         let (starts, ends) = (lz4_seq::match_start(n), lz4_seq::match_end(n));
@@ -386,6 +445,10 @@ impl Block<'_> {
                 return;
             };
             let mut m = xor_words(a, b, &mut self.xs);
+            // Shifted: a batch with under 1 word in 16 agreeing is past the moved field.
+            if shifted && (m.count_ones() as usize) * 16 < cnt {
+                return self.hashed(p, e);
+            }
             // Whether a run of this batch may start too late for a match.
             let late = p + 8 * cnt > starts;
             while m != 0 {

@@ -156,18 +156,20 @@ impl<'a> Sink<'a> {
         };
         let token = ((ll.min(15) as u8) << 4) | ml.min(15) as u8;
         let tail = (offset as u32 & 0xFFFF) | (ml.wrapping_sub(15) as u32 & 0xFF) << 16;
-        // The literal length's byte is written either way: without one, the literals
-        // overwrite it.
-        let head = 1 + usize::from(ll >= 15);
-        out[0] = token;
-        out[1] = ll.wrapping_sub(15) as u8;
-        if let Some(d) = out
-            .get_mut(head..)
-            .and_then(<[u8]>::first_chunk_mut::<SHORT>)
-        {
-            *d = *lits;
-        }
-        let q = head + ll;
+        let q = if ll < 15 {
+            out[0] = token;
+            if let Some(d) = out.get_mut(1..).and_then(<[u8]>::first_chunk_mut::<SHORT>) {
+                *d = *lits;
+            }
+            1 + ll
+        } else {
+            out[0] = token;
+            out[1] = (ll - 15) as u8;
+            if let Some(d) = out.get_mut(2..).and_then(<[u8]>::first_chunk_mut::<SHORT>) {
+                *d = *lits;
+            }
+            2 + ll
+        };
         // q <= SHORT + 2: the tail's 4 bytes fit the window.
         if let Some(t) = out.get_mut(q..).and_then(<[u8]>::first_chunk_mut::<4>) {
             *t = tail.to_le_bytes();

@@ -237,3 +237,65 @@ fn repeated_messages_compress() {
     let n = round_trip(&records, 4 << 20);
     assert!(n * 10 < records.len(), "{n} of {}", records.len());
 }
+
+/// A stream of long records on one channel whose length changes by bytes inserted or
+/// removed inside them (a CDR scene whose outline gains or loses points), between short
+/// messages of another channel: the records of a new length take the shifted path
+/// (word by word against the channel's latest record, then hashed).
+fn shifting_stream(base: &[u8], edits: &[(usize, i16, u8)]) -> Vec<u8> {
+    let mut b = Vec::new();
+    let mut rec_data = base.to_vec();
+    for (i, &(at, delta, flip)) in edits.iter().enumerate() {
+        let at = at % (rec_data.len() + 1);
+        if delta >= 0 {
+            let fill = std::iter::repeat_n(flip, delta as usize);
+            rec_data.splice(at..at, fill);
+        } else {
+            let end = (at + delta.unsigned_abs() as usize).min(rec_data.len());
+            rec_data.drain(at..end);
+        }
+        if let Some(v) = rec_data.get_mut(at / 2) {
+            *v ^= flip;
+        }
+        rec::message_head(&mut b, 1, i as u32, 2, 3, rec_data.len());
+        b.extend_from_slice(&rec_data);
+        let short = [i as u8; 40];
+        rec::message_head(&mut b, 2, i as u32, 2, 3, short.len());
+        b.extend_from_slice(&short);
+    }
+    b
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn records_of_shifting_layout_round_trip(
+        base in prop::collection::vec(any::<u8>(), 513..3000),
+        edits in prop::collection::vec((any::<usize>(), -40i16..40, any::<u8>()), 1..30),
+        block_kib in prop_oneof![Just(4096usize), 1usize..16],
+    ) {
+        let records = shifting_stream(&base, &edits);
+        round_trip(&records, block_kib << 10);
+    }
+}
+
+#[test]
+fn a_record_of_a_new_length_still_matches_its_unmoved_fields() {
+    // 2 KB records with 24 bytes inserted near the end now and then: the fields before
+    // the insertion match the previous record word by word, so a record costs far less
+    // than its bytes even when its length is new.
+    let base: Vec<u8> = (0..2000u32).map(|i| (i * 7 % 251) as u8).collect();
+    let edits: Vec<(usize, i16, u8)> = (0..200)
+        .map(|i| {
+            (
+                1900 + i % 50,
+                if i % 3 == 0 { 24 } else { 0 },
+                1 + (i % 9) as u8,
+            )
+        })
+        .collect();
+    let records = shifting_stream(&base, &edits);
+    let n = round_trip(&records, 4 << 20);
+    assert!(n * 8 < records.len(), "{n} of {}", records.len());
+}

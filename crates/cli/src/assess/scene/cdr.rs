@@ -159,27 +159,42 @@ fn color(w: &mut CdrWriter, c: &Rgba) {
     w.f64s(&[c.r, c.g, c.b, c.a]);
 }
 
-fn sphere(w: &mut CdrWriter, s: &SpherePrim) {
+/// Records, when recording, the offsets of the `n` 8-byte words just written.
+fn mark(w: &CdrWriter, slots: &mut Option<&mut Vec<usize>>, n: usize) {
+    if let Some(v) = slots.as_deref_mut() {
+        let end = w.bytes().len();
+        v.extend((0..n).map(|k| end - 8 * (n - k)));
+    }
+}
+
+fn sphere(w: &mut CdrWriter, s: &SpherePrim, slots: &mut Option<&mut Vec<usize>>) {
     pose(w, &s.pose);
+    // The centre: the pose's first three numbers, before its orientation's four.
+    if let Some(v) = slots.as_deref_mut() {
+        let end = w.bytes().len();
+        v.extend([end - 56, end - 48, end - 40]);
+    }
     w.f64s(&[s.size.x, s.size.y, s.size.z]);
     color(w, &s.color);
 }
 
-fn line(w: &mut CdrWriter, l: &LinePrim<'_>) {
+fn line(w: &mut CdrWriter, l: &LinePrim<'_>, slots: &mut Option<&mut Vec<usize>>) {
     w.u8(l.kind);
     pose(w, &l.pose);
     w.f64(l.thickness).bool(l.scale_invariant);
     len(w, l.points.len());
     for p in l.points {
         w.f64s(&[p.x, p.y, p.z]);
+        mark(w, slots, 3);
     }
     color(w, &l.color);
     len(w, l.colors.len());
     len(w, l.indices.len());
 }
 
-fn entity(w: &mut CdrWriter, e: &Entity<'_>) {
+fn entity(w: &mut CdrWriter, e: &Entity<'_>, slots: &mut Option<&mut Vec<usize>>) {
     time(w, e.timestamp);
+    mark(w, slots, 1);
     w.string(e.frame_id).string(e.id);
     time(w, e.lifetime);
     w.bool(e.frame_locked);
@@ -191,12 +206,12 @@ fn entity(w: &mut CdrWriter, e: &Entity<'_>) {
     len(w, e.cubes.len());
     len(w, e.spheres.len());
     for s in e.spheres {
-        sphere(w, s);
+        sphere(w, s, slots);
     }
     len(w, e.cylinders.len());
     len(w, e.lines.len());
     for l in e.lines {
-        line(w, l);
+        line(w, l, slots);
     }
     len(w, e.triangles.len());
     len(w, e.texts.len());
@@ -204,12 +219,24 @@ fn entity(w: &mut CdrWriter, e: &Entity<'_>) {
 }
 
 /// Writes `u` as one CDR message into `w` (started afresh).
+#[cfg(test)]
 pub(super) fn update(u: &SceneUpdate<'_>, w: &mut CdrWriter) {
+    update_recording(u, w, None);
+}
+
+/// [`update`], recording into `slots` the offsets of the words that change from scene
+/// to scene (timestamps, sphere centres, line points), in message order: what
+/// [`super::cdr_cache`] writes over.
+pub(super) fn update_recording(
+    u: &SceneUpdate<'_>,
+    w: &mut CdrWriter,
+    mut slots: Option<&mut Vec<usize>>,
+) {
     w.start();
     len(w, u.deletions.len());
     len(w, u.entities.len());
     for e in &u.entities {
-        entity(w, e);
+        entity(w, e, &mut slots);
     }
 }
 

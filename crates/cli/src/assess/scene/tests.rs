@@ -223,3 +223,69 @@ proptest::proptest! {
         proptest::prop_assert_eq!(fixed_point_text(x), want);
     }
 }
+
+/// The CDR scenes of `walk`, each verdict with the spheres picked by `hide` blanked
+/// (NaN), through one writer, against the full encoder's bytes of the same update.
+fn cdr_scenes_match_full_encoding(n: u64, hide: impl Fn(usize, &mut poise::Verdict)) -> usize {
+    let subject = Subject::default();
+    let mut w = SceneWriter {
+        check: Some(Vec::new()),
+        ..SceneWriter::default()
+    };
+    let mut shapes = std::collections::BTreeSet::new();
+    for (i, (ns, s, mut v)) in walk(n).into_iter().enumerate() {
+        hide(i, &mut v);
+        let mut out = vec![0xEE; i % 5]; // appended behind other bytes
+        w.write(ns, &v, s.as_ref(), &subject, &mut out)
+            .expect("cdr");
+        let full = w.check.as_deref().expect("full encoding");
+        assert_eq!(&out[i % 5..], full, "update {i}");
+        shapes.insert(out.len() - i % 5);
+    }
+    shapes.len()
+}
+
+#[test]
+fn cached_cdr_scenes_are_the_full_encoding() {
+    // Shapes come and go: the support polygon's vertex count with the gait phase, the
+    // sample-less verdicts (no CoM, feet or outlines), spheres blanked in turns.
+    let shapes = cdr_scenes_match_full_encoding(1500, |i, v| {
+        if i % 7 == 0 {
+            v.zmp[0] = f64::NAN;
+        }
+        if i % 11 < 3 {
+            v.step_target = [f64::NAN; 2];
+        }
+        if i % 13 == 0 {
+            v.class = poise::VerdictClass::Marginal;
+        }
+    });
+    assert!(
+        shapes > 2 * 4,
+        "{shapes} lengths: more than the cache holds"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn cached_cdr_scenes_are_the_full_encoding_for_any_blanking(
+        blank in proptest::collection::vec((0usize..200, 0u8..6), 0..60),
+    ) {
+        cdr_scenes_match_full_encoding(200, |i, v| {
+            for &(at, what) in &blank {
+                if at == i {
+                    match what {
+                        0 => v.xcom = [f64::NAN; 2],
+                        1 => v.zmp[1] = f64::INFINITY,
+                        2 => v.cop = [f64::NAN; 2],
+                        3 => v.saddle_point[0] = f64::NAN,
+                        4 => v.class = poise::VerdictClass::Unrecoverable,
+                        _ => v.step_target[1] = f64::NEG_INFINITY,
+                    }
+                }
+            }
+        });
+    }
+}
