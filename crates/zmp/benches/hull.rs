@@ -62,6 +62,8 @@ struct Inputs {
     one_foot: Vec<[Vector2<f64>; 5]>,
     two_rects: Vec<Vec<Vector2<f64>>>,
     one_rect_ccw: Vec<[Vector2<f64>; 4]>,
+    /// One foot counter-clockwise, as the facade gives it to `update_hull_ccw`.
+    one_foot_ccw: Vec<[Vector2<f64>; 5]>,
 }
 
 fn inputs() -> Inputs {
@@ -88,11 +90,16 @@ fn inputs() -> Inputs {
             [br, fr, fl, bl]
         })
         .collect();
+    let one_foot_ccw = one_foot
+        .iter()
+        .map(|&[hl, hr, m1, m5, toe]| [hr, m5, toe, m1, hl])
+        .collect();
     Inputs {
         two_feet,
         one_foot,
         two_rects,
         one_rect_ccw,
+        one_foot_ccw,
     }
 }
 
@@ -102,6 +109,7 @@ fn bench_hull(c: &mut Criterion) {
         one_foot,
         two_rects,
         one_rect_ccw,
+        one_foot_ccw,
     } = inputs();
     let mut g = c.benchmark_group("hull");
     let mut poly = ConvexPolygon::<12>::default();
@@ -127,6 +135,7 @@ fn bench_hull(c: &mut Criterion) {
     both!("update_hull_one_foot_5", one_foot, update_hull);
     both!("update_hull_two_rectangles_8", two_rects, update_hull);
     both!("update_hull_ccw_rectangle_4", one_rect_ccw, update_hull_ccw);
+    both!("update_hull_ccw_one_foot_5", one_foot_ccw, update_hull_ccw);
     let _ = poly.update_hull(&two_feet[5]);
     let q = [
         Vector2::new(0.5, 0.6),
@@ -179,6 +188,7 @@ fn main() {
             "two_feet" => count_new(&i.two_feet, false) + count_old(&i.two_feet, false),
             "one_foot" => count_new(&i.one_foot, false) + count_old(&i.one_foot, false),
             "two_rects" => count_new(&i.two_rects, false) + count_old(&i.two_rects, false),
+            "one_foot_ccw" => count_new(&i.one_foot_ccw, true) + count_old(&i.one_foot_ccw, true),
             _ => count_new(&i.one_rect_ccw, true) + count_old(&i.one_rect_ccw, true),
         };
         println!("{which}: {n} hulls");

@@ -298,8 +298,10 @@ pub(crate) fn convex_ccw<const N: usize>(
         *slot = *p;
     }
     let v = slots.get_mut(..n)?;
-    // The one vertex whose turn is not clearly convex, if any.
+    // The one vertex whose turn is not clearly convex, if any, and whether (x, y) rises
+    // from v[0] and then falls back (as `winds_once`, in the same pass).
     let mut dent = None;
+    let (mut rising, mut once) = (true, true);
     let (mut a, mut b) = (*v.get(n - 2)?, *v.get(n - 1)?);
     for (k, c) in v.iter().enumerate() {
         if orient(&a, &b, c) <= limit {
@@ -309,10 +311,23 @@ pub(crate) fn convex_ccw<const N: usize>(
             // Vertex b: the one before c.
             dent = Some(k.checked_sub(1).unwrap_or(n - 1));
         }
+        // Step b → c (the first closes the polygon onto the first sorted point).
+        if k > 0 {
+            if before(&b, c) {
+                once &= rising;
+            } else {
+                rising = false;
+                once &= before(c, &b);
+            }
+        }
         (a, b) = (b, *c);
     }
     let m = match dent {
-        None => n,
+        None if once => {
+            *len = n;
+            return Some(tol);
+        }
+        None => return None,
         // The first sorted point is a hull vertex: never left out.
         Some(0) => return None,
         Some(j) => {
