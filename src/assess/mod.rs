@@ -34,6 +34,10 @@ pub struct Assessor {
     last_t: Option<f64>,
     last_com: Option<(f64, Vector3<f64>)>,
     step_width: f64,
+    /// The support polygon of the sample being assessed: rebuilt from scratch on every
+    /// sample (no state carried), kept here so that its ~700 bytes are not zeroed anew
+    /// per sample.
+    support: SupportPolygon,
 }
 
 impl Assessor {
@@ -65,6 +69,7 @@ impl Assessor {
             last_t: None,
             last_com: None,
             step_width: settings.default_step_width,
+            support: SupportPolygon::default(),
         })
     }
 
@@ -151,8 +156,7 @@ impl Assessor {
         // value live across a call is spilled and reloaded (on every sample, where LLVM
         // puts the spills). Both depend on the sample and the subject only; on a sample
         // rejected below they are wasted, which does not change its verdict.
-        let mut support = SupportPolygon::default();
-        polygon::support_polygon(&mut support, s, &self.subject);
+        polygon::support_polygon(&mut self.support, s, &self.subject);
         // The heel-strike extension calls libm's sine.
         let (h_left, h_right) = (
             self.leg_length(s, Side::Left),
@@ -195,7 +199,7 @@ impl Assessor {
                 *m = sign * (f.cop.y - state.xcom.y);
             }
         }
-        classify::finish(self, s, &state, velocity, &support, v);
+        classify::finish(self, s, &state, velocity, &self.support, v);
         Ok(())
     }
 

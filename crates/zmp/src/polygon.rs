@@ -22,7 +22,7 @@ use crate::math;
 /// The storage is plain arrays with counts (the hull writes its vertices straight into
 /// them, one bounds test per write, no `Result` per push); slots past the counts are
 /// stale and never read.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone, Copy, Serialize, Deserialize)]
 #[serde(from = "Vertices<N>", into = "Vertices<N>")]
 pub struct ConvexPolygon<const N: usize> {
     vertices: [Vector2<f64>; N],
@@ -399,7 +399,7 @@ impl<const N: usize> ConvexPolygon<N> {
     /// The same polygon moved by a rigid motion of the ground plane.
     #[must_use]
     pub fn transformed(&self, iso: &Isometry2<f64>) -> Self {
-        let mut moved = self.clone();
+        let mut moved = *self;
         for v in moved.vertices.iter_mut().take(moved.len) {
             *v = (iso * Point2::from(*v)).coords;
         }

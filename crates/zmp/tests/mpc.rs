@@ -127,7 +127,7 @@ fn bad_input_is_an_error() {
     let poly =
         poise_zmp::support_polygon(&[FootPose::new(0.0, 0.0, 0.0, Side::Left)], &sole).unwrap();
     let n = MpcSettings::default().horizon;
-    let polys = vec![poly.clone(); n];
+    let polys = vec![poly; n];
     let nan = vec![Vector2::new(f64::NAN, 0.0); n];
     assert!(mpc.solve(&x, &nan, &polys).is_err());
     // A CoM far away still has a feasible ZMP (the acceleration can place it anywhere).
