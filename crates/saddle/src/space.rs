@@ -34,9 +34,12 @@ pub struct SaddleInput {
     pub mass: f64,
 }
 
-/// Everything the saddle space says about one posture.
+/// Everything the saddle space says about one posture, with the two margins of the form
+/// `M`: a [`Margin`] (signed distance and nearest border point) from
+/// [`SaddleSpace::evaluate`], the signed distance alone (m, `f64`) in a
+/// [`SaddleSummary`] from [`SaddleSpace::evaluate_summary`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SaddleState {
+pub struct SaddleState<M = Margin> {
     /// The saddle frame (s0, λ, axes), eq. 1 and A.2–A.5.
     pub frame: SaddleFrame,
     /// The BoS of eq. 9 (d_h, r_L, r_R).
@@ -55,40 +58,16 @@ pub struct SaddleState {
     pub xcom: Vector2<f64>,
     /// XCoM in SS (m).
     pub xcom_ss: Vector2<f64>,
-    /// Margin of the CoM to the BoS border (eq. 9).
-    pub com_margin: Margin,
-    /// Margin of the XCoM to the BoS border (eq. 9).
-    pub xcom_margin: Margin,
+    /// Margin of the CoM to the BoS border (eq. 9; distance in m, + inside, the sign bit
+    /// set exactly when the CoM is outside).
+    pub com_margin: M,
+    /// Margin of the XCoM to the BoS border (eq. 9; distance in m, + inside).
+    pub xcom_margin: M,
 }
 
-/// [`SaddleState`] with the margins as signed distances only, from
+/// [`SaddleState`] with the margins as signed distances only (m), from
 /// [`SaddleSpace::evaluate_summary`] (for callers that read no nearest border point).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SaddleSummary {
-    /// The saddle frame (s0, λ, axes), eq. 1 and A.2–A.5.
-    pub frame: SaddleFrame,
-    /// The BoS of eq. 9 (d_h, r_L, r_R).
-    pub bos: BaseOfSupport,
-    /// CoM in SS (m): (x_SS, y_SS, z) — z is unchanged by eq. 1.
-    pub com_ss: Vector3<f64>,
-    /// CoM velocity in SS (m/s).
-    pub com_velocity_ss: Vector3<f64>,
-    /// The side of the saddle line the CoM is on (y_SS ≥ 0 → left), eq. 2.
-    pub side: Side,
-    /// U, h_CoM and F on that side (eq. 2–4), or out of reach.
-    pub potential: PotentialStatus,
-    /// ω0 = sqrt(g/l) (1/s) used for the XCoM.
-    pub omega0: f64,
-    /// XCoM = c + v/ω0 in TS (m, ground plane), Hof et al. 2005.
-    pub xcom: Vector2<f64>,
-    /// XCoM in SS (m).
-    pub xcom_ss: Vector2<f64>,
-    /// Signed distance of the CoM to the BoS border (m, + inside; the sign bit is set
-    /// exactly when the CoM is outside), eq. 9: [`Margin::distance`].
-    pub com_margin: f64,
-    /// Signed distance of the XCoM to the BoS border (m, + inside), eq. 9.
-    pub xcom_margin: f64,
-}
+pub type SaddleSummary = SaddleState<f64>;
 
 /// The saddle-space evaluator: validated settings, no state, no allocation.
 ///
@@ -169,21 +148,7 @@ impl SaddleSpace {
     /// at or below the ground).
     #[inline]
     pub fn evaluate(&self, input: &SaddleInput) -> Result<SaddleState, SaddleError> {
-        let (s, potential) = self.evaluate_in::<Margin>(input)?;
-        Ok(SaddleState {
-            frame: s.frame,
-            bos: s.bos,
-            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
-            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
-            side: s.side,
-            potential,
-            // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
-            omega0: 1.0 / s.inv_omega0,
-            xcom: s.xcom,
-            xcom_ss: s.x_ss,
-            com_margin: s.com_margin,
-            xcom_margin: s.xcom_margin,
-        })
+        self.evaluate_in::<Margin>(input)
     }
 
     /// [`SaddleSpace::evaluate`] with the two margins as signed distances only (no
@@ -194,29 +159,16 @@ impl SaddleSpace {
     /// As [`SaddleSpace::evaluate`].
     #[inline]
     pub fn evaluate_summary(&self, input: &SaddleInput) -> Result<SaddleSummary, SaddleError> {
-        let (s, potential) = self.evaluate_in::<f64>(input)?;
-        Ok(SaddleSummary {
-            frame: s.frame,
-            bos: s.bos,
-            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
-            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
-            side: s.side,
-            potential,
-            omega0: 1.0 / s.inv_omega0,
-            xcom: s.xcom,
-            xcom_ss: s.x_ss,
-            com_margin: s.com_margin,
-            xcom_margin: s.xcom_margin,
-        })
+        self.evaluate_in::<f64>(input)
     }
 
     /// What [`SaddleSpace::evaluate`] and [`SaddleSpace::evaluate_summary`] share: the
-    /// checked stability core with margins of the form `M`, and the potential.
+    /// checked stability core with margins of the form `M`, and the potential, as a state.
     #[inline(always)]
     fn evaluate_in<M: MarginForm>(
         &self,
         input: &SaddleInput,
-    ) -> Result<(stability::Stability<M>, PotentialStatus), SaddleError> {
+    ) -> Result<SaddleState<M>, SaddleError> {
         let s = self.unchecked::<M>(input);
         let mass = input.mass;
         // The mass joins the quick test (finite through the sum, positive here); a sample
@@ -238,7 +190,20 @@ impl SaddleSpace {
         let (cop, h) = legs.of(s.side);
         let potential =
             potential_streamed(s.side, cop, h, input.com.xy(), mass * self.settings.gravity);
-        Ok((s, potential))
+        Ok(SaddleState {
+            frame: s.frame,
+            bos: s.bos,
+            com_ss: Vector3::new(s.c_ss.x, s.c_ss.y, input.com.z),
+            com_velocity_ss: Vector3::new(s.v_ss.x, s.v_ss.y, input.com_velocity.z),
+            side: s.side,
+            potential,
+            // ω0 > 0 and finite: l and g are positive and finite, and 1/ω0 passed the probe.
+            omega0: 1.0 / s.inv_omega0,
+            xcom: s.xcom,
+            xcom_ss: s.x_ss,
+            com_margin: s.com_margin,
+            xcom_margin: s.xcom_margin,
+        })
     }
 
     /// The mass check of [`SaddleSpace::evaluate`], on the cold path.
