@@ -160,8 +160,10 @@ impl<const N: usize> ConvexPolygon<N> {
     /// Makes `self` the convex hull of `points` that the caller has in counter-clockwise
     /// convex order (a foot's sole outline): the same vertices and errors as
     /// [`ConvexPolygon::update_hull`], without its sort and chain when every turn of
-    /// the outline is clearly convex (more than twice the collinearity tolerance) —
-    /// anything else, e.g. a marker inside the outline, takes the general hull.
+    /// the outline is clearly convex (more than twice the collinearity tolerance), or
+    /// all but one, and that one vertex is clearly inside the others (it is left out:
+    /// e.g. a toe marker behind the line of the metatarsal heads) — anything less
+    /// clear takes the general hull.
     pub fn update_hull_ccw(&mut self, points: &[Vector2<f64>]) -> Result<(), ZmpError> {
         match hull::convex_ccw(points, self) {
             Some(tol) => self.close_checked(tol),
