@@ -239,17 +239,7 @@ impl<const N: usize> ConvexPolygon<N> {
         let mut m = 0;
         for (slot, &b) in self.vertices.iter_mut().zip(chain) {
             *slot = b;
-            twice_area += a.x * b.y - b.x * a.y;
-            let along = b - a;
-            let inv_len2 = 1.0 / along.norm_squared();
-            if let Some(e) = self.edges.get_mut(m) {
-                *e = Edge {
-                    start: a,
-                    along,
-                    inv_len2,
-                };
-            }
-            m += usize::from(inv_len2 < f64::INFINITY);
+            twice_area += cache_edge(&mut self.edges, &mut m, a, b);
             a = b;
         }
         self.len = chain.len();
@@ -270,25 +260,9 @@ impl<const N: usize> ConvexPolygon<N> {
             return 0.0;
         };
         let mut twice_area = 0.0;
-        // Every edge is written to the next free slot, which is kept only when the edge
-        // has a length (no branch): one edge per vertex at most, so the slot exists.
         let mut m = 0;
         for &b in v {
-            twice_area += a.x * b.y - b.x * a.y;
-            let along = b - a;
-            let len2 = along.norm_squared();
-            // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
-            // (`inv_len2 < ∞` alone is `len2 > 0 && inv_len2 < ∞`: a sum of squares is
-            // +0 or more, or NaN, whose inverse is NaN.)
-            let inv_len2 = 1.0 / len2;
-            if let Some(slot) = self.edges.get_mut(m) {
-                *slot = Edge {
-                    start: a,
-                    along,
-                    inv_len2,
-                };
-            }
-            m += usize::from(inv_len2 < f64::INFINITY);
+            twice_area += cache_edge(&mut self.edges, &mut m, a, b);
             a = b;
         }
         self.edge_count = m;
@@ -431,6 +405,32 @@ impl<const N: usize> ConvexPolygon<N> {
         }
         Ok(n)
     }
+}
+
+/// Caches the edge `a → b` in `edges[*m]` and moves `*m` past it only when the edge has
+/// a length (no branch: one edge per vertex at most, so the slot exists); returns its
+/// shoelace term `a × b` (m²).
+#[inline(always)]
+fn cache_edge<const N: usize>(
+    edges: &mut [Edge; N],
+    m: &mut usize,
+    a: Vector2<f64>,
+    b: Vector2<f64>,
+) -> f64 {
+    let along = b - a;
+    // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
+    // (`inv_len2 < ∞` alone is `len2 > 0 && inv_len2 < ∞`: a sum of squares is +0 or
+    // more, or NaN, whose inverse is NaN.)
+    let inv_len2 = 1.0 / along.norm_squared();
+    if let Some(e) = edges.get_mut(*m) {
+        *e = Edge {
+            start: a,
+            along,
+            inv_len2,
+        };
+    }
+    *m += usize::from(inv_len2 < f64::INFINITY);
+    a.x * b.y - b.x * a.y
 }
 
 /// Twice the signed area of the polygon `v` (m², shoelace; positive counter-clockwise).
