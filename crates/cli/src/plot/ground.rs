@@ -6,13 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::text::Label;
-use super::{Outlines, Res, Series, class_color, range, ticks};
-
-type Chart<'a, 'b, DB> = ChartContext<
-    'a,
-    DB,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
+use super::{Chart, Outlines, Res, Series, class_color, grid, range, ticks};
 
 /// Evenly spaced instants whose outlines are drawn (besides the minimum-margin one).
 const SNAPSHOTS: usize = 4;
@@ -87,14 +81,7 @@ where
         cy + per_px * f64::from(h) / 2.0,
     );
     let mut chart = ChartBuilder::on(area).build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .x_labels(6)
-        .y_labels(6)
-        .disable_x_axis()
-        .disable_y_axis()
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    grid(&mut chart, xr, yr)?;
     chart.draw_series(
         s.feet
             .iter()
@@ -131,15 +118,30 @@ where
         path(&s.xcom),
         RGBColor(140, 25, 150).stroke_width(2),
     ))?;
+    // The ZMP and the plate CoP at each drawn instant, against its support polygon.
+    for (o, bold) in even
+        .iter()
+        .map(|o| (*o, false))
+        .chain(worst.map(|o| (o, true)))
+    {
+        let Some(i) = index_at(s, o.t) else { continue };
+        let size = if bold { 8 } else { 5 };
+        if let Some(p) = finite(s.zmp[i]) {
+            chart.draw_series([Cross::new(p, size, support_rgb.stroke_width(2))])?;
+        }
+        if let Some(p) = finite(s.cop[i]) {
+            chart.draw_series([TriangleMarker::new(p, size, RGBColor(20, 20, 20).filled())])?;
+        }
+    }
     // The worst instant on top: its outlines bold, its CoM and XCoM as dots.
     if let Some(o) = worst {
         outline(&mut chart, o, true)?;
-        if let Some(i) = s.t.iter().position(|t| (*t - o.t).abs() < 5e-4) {
+        if let Some(i) = index_at(s, o.t) {
             for (p, c) in [
                 (s.com[i], RGBColor(20, 20, 20)),
                 (s.xcom[i], RGBColor(140, 25, 150)),
             ] {
-                if p.0.is_finite() && p.1.is_finite() {
+                if let Some(p) = finite(p) {
                     chart.draw_series([
                         Circle::new(p, 6, WHITE.filled()),
                         Circle::new(p, 4, c.filled()),
@@ -148,7 +150,7 @@ where
             }
         }
     }
-    let mut labels = ticks(&chart, xr, yr, ());
+    let mut labels = ticks(&chart, xr, yr);
     let (px, py) = chart.backend_coord(&(xr.0, yr.1));
     labels.push(Label::new(
         px,
@@ -170,5 +172,21 @@ where
     }
     let (px, py) = chart.backend_coord(&(xr.1, yr.0));
     labels.push(Label::new(px - 160, py + 30, 16.0, "x forward (m)".into()));
+    let (px, py) = chart.backend_coord(&(xr.0, yr.0));
+    labels.push(Label::new(
+        px,
+        py + 30,
+        14.0,
+        "at those instants: ZMP \u{d7} (orange), plate CoP \u{25b2}".into(),
+    ));
     Ok(labels)
+}
+
+/// The verdict drawn at a scene's log time `t` (s): scenes share their verdict's stamp.
+fn index_at(s: &Series, t: f64) -> Option<usize> {
+    s.t.iter().position(|v| (*v - t).abs() < 5e-4)
+}
+
+fn finite(p: (f64, f64)) -> Option<(f64, f64)> {
+    (p.0.is_finite() && p.1.is_finite()).then_some(p)
 }

@@ -131,34 +131,88 @@ where
     Ok(labels)
 }
 
-pub(crate) fn ticks<DB: DrawingBackend, X: Copy>(
-    chart: &ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+/// A panel's chart: f64 data coordinates on both axes.
+pub(crate) type Chart<'a, 'b, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// At most this many steps between an axis's first and last tick.
+const MAX_STEPS: usize = 10;
+
+/// Round tick positions on an axis from `lo` to `hi`: the multiples of the step that
+/// fall in the range, the step the smallest of 1, 2 or 5 × 10^k that gives at most
+/// `max_steps` steps across it; and the decimals that print the step exactly. No ticks
+/// for an empty or non-finite range.
+pub(crate) fn nice_ticks(lo: f64, hi: f64, max_steps: usize) -> (Vec<f64>, usize) {
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) || max_steps == 0 {
+        return (Vec::new(), 0);
+    }
+    let steps = max_steps as f64;
+    let magnitude = 10f64.powf((span / steps).log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|step| span / step <= steps)
+        .unwrap_or(10.0 * magnitude);
+    // Each tick an integer times the step: no accumulated rounding, and 0 exactly.
+    let (first, last) = ((lo / step).ceil() as i64, (hi / step).floor() as i64);
+    let ticks = (first..=last).map(|k| k as f64 * step).collect();
+    // (The small offset keeps a step of exactly 10^-k, whose logarithm may round just
+    // below -k, at k decimals.)
+    let decimals = (-(step.log10() + 1e-9).floor()).max(0.0) as usize;
+    (ticks, decimals)
+}
+
+/// Light grid lines at the round ticks of both axes ([`nice_ticks`]), the positions
+/// [`ticks`] labels.
+pub(crate) fn grid<DB: DrawingBackend>(
+    chart: &mut Chart<'_, '_, DB>,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
-    _unit: X,
+) -> Res<()>
+where
+    DB::ErrorType: 'static,
+{
+    let style = RGBColor(120, 120, 120).mix(0.45);
+    let (xs, _) = nice_ticks(x0, x1, MAX_STEPS);
+    let (ys, _) = nice_ticks(y0, y1, MAX_STEPS);
+    chart.draw_series(
+        xs.iter()
+            .map(|&x| PathElement::new(vec![(x, y0), (x, y1)], style)),
+    )?;
+    chart.draw_series(
+        ys.iter()
+            .map(|&y| PathElement::new(vec![(x0, y), (x1, y)], style)),
+    )?;
+    Ok(())
+}
+
+/// Labels at the round ticks of both axes ([`nice_ticks`]): x under the plot area, y
+/// (signed) left of it.
+pub(crate) fn ticks<DB: DrawingBackend>(
+    chart: &Chart<'_, '_, DB>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
 ) -> Vec<Label> {
     let mut out = Vec::new();
-    for k in 0..=5 {
-        let x = x0 + (x1 - x0) * f64::from(k) / 5.0;
+    let (xs, dx) = nice_ticks(x0, x1, MAX_STEPS);
+    for x in xs {
         let (px, py) = chart.backend_coord(&(x, y0));
-        out.push(Label::new(px - 18, py + 8, 15.0, format!("{x:.2}")));
-        let y = y0 + (y1 - y0) * f64::from(k) / 5.0;
+        out.push(Label::new(px - 18, py + 8, 15.0, format!("{x:.dx$}")));
+    }
+    let (ys, dy) = nice_ticks(y0, y1, MAX_STEPS);
+    for y in ys {
         let (px, py) = chart.backend_coord(&(x0, y));
-        out.push(Label::new(px - 58, py - 8, 15.0, format!("{y:+.3}")));
+        out.push(Label::new(px - 58, py - 8, 15.0, format!("{y:+.dy$}")));
     }
     out
 }
 
 fn class_band<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut Chart<'_, '_, DB>,
     s: &Series,
     y: (f64, f64),
 ) -> Res<()>
@@ -198,13 +252,8 @@ where
     let tr = range(s.t.iter().copied(), 0.0);
     let yr = range(series[0].0.iter().chain(series[1].0).copied(), 0.1);
     let mut chart = ChartBuilder::on(area).build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)?;
-    chart
-        .configure_mesh()
-        .disable_x_axis()
-        .disable_y_axis()
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
     class_band(&mut chart, s, yr)?;
+    grid(&mut chart, tr, yr)?;
     chart.draw_series(LineSeries::new([(tr.0, 0.0), (tr.1, 0.0)], BLACK.mix(0.6)))?;
     for (values, colour) in series {
         // Dots: plotters' bitmap polylines overshoot the plot area on a margin's jumps.
@@ -216,7 +265,7 @@ where
                 .map(|p| Circle::new(p, 1, colour.filled())),
         )?;
     }
-    let mut labels = ticks(&chart, tr, yr, ());
+    let mut labels = ticks(&chart, tr, yr);
     let (px, py) = chart.backend_coord(&(tr.0, yr.1));
     labels.push(Label::new(px, py - 28, 19.0, title.into()));
     Ok(MarginPanel {
@@ -289,4 +338,40 @@ where
     let (px, py) = panel.bottom_right;
     labels.push(Label::new(px - 110, py + 30, 16.0, "log time (s)".into()));
     Ok(labels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nice_ticks;
+
+    /// Worked by hand: the step is the smallest of 1, 2, 5 × 10^k with at most 10 steps.
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        // 12.05 s: 1.205 per step -> 2 (a step of 1 gives 12 steps).
+        assert_eq!(
+            nice_ticks(0.44, 12.49, 10),
+            (vec![2.0, 4.0, 6.0, 8.0, 10.0, 12.0], 0)
+        );
+        // 0.129 m: 0.0129 -> 0.02 (0.01 gives 12.9); -0.018 rounds up to 0 (printed +0.00).
+        let (t, d) = nice_ticks(-0.018, 0.111, 10);
+        assert_eq!(d, 2);
+        let want = [0.0, 0.02, 0.04, 0.06, 0.08, 0.1];
+        assert_eq!(t.len(), want.len(), "{t:?}");
+        for (a, b) in t.iter().zip(want) {
+            assert!((a - b).abs() < 1e-15, "{t:?}");
+        }
+        // 0.93 m: 0.093 -> 0.1; ticks -0.3 .. 0.5, one decimal.
+        let (t, d) = nice_ticks(-0.36, 0.57, 10);
+        assert_eq!((t.len(), d), (9, 1), "{t:?}");
+        assert!((t[0] + 0.3).abs() < 1e-15 && (t[8] - 0.5).abs() < 1e-15);
+        // Fewer steps allowed: 0.2.
+        let (t, d) = nice_ticks(-0.36, 0.57, 7);
+        assert_eq!((t.len(), d), (4, 1), "{t:?}");
+        // A step of exactly 0.1 prints with one decimal.
+        assert_eq!(nice_ticks(0.0, 0.7, 10).1, 1);
+        // Nothing to tick.
+        assert_eq!(nice_ticks(1.0, 1.0, 10), (vec![], 0));
+        assert_eq!(nice_ticks(0.0, f64::NAN, 10), (vec![], 0));
+        assert_eq!(nice_ticks(f64::NEG_INFINITY, 0.0, 10), (vec![], 0));
+    }
 }

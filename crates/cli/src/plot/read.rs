@@ -26,6 +26,10 @@ pub struct Series {
     pub xcom_margin: Vec<f64>,
     /// CoM margin, m.
     pub com_margin: Vec<f64>,
+    /// Cart-table ZMP (x, y), m (NaN without a CoM acceleration).
+    pub zmp: Vec<(f64, f64)>,
+    /// Measured (force-plate) CoP (x, y), m (NaN without plates).
+    pub cop: Vec<(f64, f64)>,
     /// ZMP margin, m.
     pub zmp_margin: Vec<f64>,
     /// Measured-CoP margin, m.
@@ -200,6 +204,8 @@ impl Visitor for Collect {
         s.class.push(class_index(&v.class));
         s.com.push((nan(v.com[0]), nan(v.com[1])));
         s.xcom.push((nan(v.xcom[0]), nan(v.xcom[1])));
+        s.zmp.push((nan(v.zmp[0]), nan(v.zmp[1])));
+        s.cop.push((nan(v.cop[0]), nan(v.cop[1])));
         for f in v.feet_cop {
             s.feet.push((nan(f[0]), nan(f[1])));
         }
