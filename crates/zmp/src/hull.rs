@@ -46,7 +46,10 @@ pub(crate) fn check(points: &[Vector2<f64>]) -> Result<Tolerance, ZmpError> {
 /// The tolerance for a squared extent `extent2` (m²). Errors: `DegenerateGeometry`
 /// for none.
 fn tolerance(extent2: f64) -> Result<Tolerance, ZmpError> {
-    if extent2 > 0.0 && extent2.is_finite() {
+    // Finite as x − x = 0 (NaN for NaN and ±∞): a subtraction and two compares
+    // (`is_finite`, or `< ∞`, compile to bit tests of twice the instructions).
+    #[allow(clippy::eq_op)] // x − x is the finiteness test
+    if extent2 > 0.0 && extent2 - extent2 == 0.0 {
         Ok(Tolerance {
             area: extent2 * 1e-12,
             len2: extent2 * 1e-24,
@@ -112,8 +115,10 @@ fn chain_into<const N: usize>(
     }
     let (x_lo, x_hi) = (s[0].x, s[(n - 1) & MASK].x);
     let tol = tolerance((x_hi - x_lo) * (x_hi - x_lo) + (y_hi - y_lo) * (y_hi - y_lo))?;
-    // n ≥ 2 now: one point has no extent.
-    let mut h = [Vector2::zeros(); 2 * SMALL];
+    // n ≥ 2 now: one point has no extent. The stack is filled with a point, not zeroed:
+    // inline stores instead of a call to `memset` (only entries the chains wrote are
+    // read).
+    let mut h = [s[0]; 2 * SMALL];
     let m = chains(s, n, tol.area, &mut h);
     poly.set_hull(h.get(..m).unwrap_or(&[]), tol)
 }
@@ -183,22 +188,26 @@ fn left_turn(a: &Vector2<f64>, b: &Vector2<f64>, p: &Vector2<f64>, area: f64) ->
 ///
 /// Each chain pops while its last turn is not a strict left turn; the upper one never
 /// pops the lower one's last entry (its first). The top two entries live in registers
-/// (a = h[k − 2], b = h[k − 1]); every index goes through a mask (in bounds by
-/// construction: no checks in the loops). The first two points of each chain start it
-/// untested, as in the textbook loop (which tests only from two entries on), so a test
-/// of the length is needed only after a pop.
+/// (a = h[k − 2], b = h[k − 1]); the points are walked as slices and every stack
+/// index goes through a mask (in bounds by construction: no checks in the loops). The
+/// first two points of each chain start it untested, as in the textbook loop (which
+/// tests only from two entries on), so a test of the length is needed only after a pop.
 fn chains(
     s: &[Vector2<f64>; SMALL],
     n: usize,
     area: f64,
     h: &mut [Vector2<f64>; 2 * SMALL],
 ) -> usize {
-    let (mut a, mut b) = (s[0], s[1]);
+    // The sorted points as a slice walked by pointer (no index mask per load); n ≥ 2
+    // from the caller (an empty chain is degenerate for `set_hull` anyway).
+    let Some(&[first, second, ref rest @ ..]) = s.get(..n) else {
+        return 0;
+    };
+    let (mut a, mut b) = (first, second);
     h[0] = a;
     h[1] = b;
     let mut k = 2usize;
-    for i in 2..n {
-        let p = s[i & MASK];
+    for &p in rest {
         while !left_turn(&a, &b, &p, area) {
             k -= 1;
             b = a;
@@ -212,13 +221,15 @@ fn chains(
         (a, b) = (b, p);
     }
     // The upper chain starts at the lower one's last entry (b, the last sorted point)
-    // and the point before it.
+    // and the point before it, then takes the others right to left.
+    let Some(&[ref others @ .., next_to_last, _]) = s.get(..n) else {
+        return 0;
+    };
     let floor = k - 1;
-    (a, b) = (b, s[n.wrapping_sub(2) & MASK]);
+    (a, b) = (b, next_to_last);
     h[k & STACK] = b;
     k += 1;
-    for i in (0..n.saturating_sub(2)).rev() {
-        let p = s[i & MASK];
+    for &p in others.iter().rev() {
         while !left_turn(&a, &b, &p, area) {
             k -= 1;
             b = a;
