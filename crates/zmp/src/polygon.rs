@@ -233,17 +233,18 @@ impl<const N: usize> ConvexPolygon<N> {
             self.clear();
             return Err(ZmpError::DegenerateGeometry);
         };
-        // As `cache_edges`: from the closing edge on, each edge written to the next free
-        // slot and kept only when it has a length.
+        // As `cache_edges`: from the closing edge on, every edge into the slot of its
+        // end vertex, then the ones without a length dropped.
         let mut twice_area = 0.0;
-        let mut m = 0;
-        for (slot, &b) in self.vertices.iter_mut().zip(chain) {
+        let mut inv_sum = 0.0;
+        for ((slot, e), &b) in self.vertices.iter_mut().zip(&mut self.edges).zip(chain) {
             *slot = b;
-            twice_area += cache_edge(&mut self.edges, &mut m, a, b);
+            twice_area += cache_edge(e, &mut inv_sum, a, b);
             a = b;
         }
         self.len = chain.len();
-        self.edge_count = m;
+        self.edge_count = chain.len();
+        self.drop_empty_edges(inv_sum);
         self.area_checked(twice_area, tol)
     }
 
@@ -260,13 +261,38 @@ impl<const N: usize> ConvexPolygon<N> {
             return 0.0;
         };
         let mut twice_area = 0.0;
-        let mut m = 0;
-        for &b in v {
-            twice_area += cache_edge(&mut self.edges, &mut m, a, b);
+        let mut inv_sum = 0.0;
+        for (e, &b) in self.edges.iter_mut().zip(v) {
+            twice_area += cache_edge(e, &mut inv_sum, a, b);
             a = b;
         }
-        self.edge_count = m;
+        self.edge_count = v.len();
+        self.drop_empty_edges(inv_sum);
         twice_area
+    }
+
+    /// Drops the cached edges without a length (`inv_len2` not below ∞), keeping the
+    /// others in order, unless `inv_sum` (the sum of their `inv_len2`) is below ∞:
+    /// then every one is (each is > 0, +∞ or NaN), and the test is one compare per
+    /// polygon instead of a conditional slot per edge. (An overflowing sum of finite
+    /// ones only takes the loop, which keeps them all.)
+    #[inline(always)]
+    fn drop_empty_edges(&mut self, inv_sum: f64) {
+        if inv_sum < f64::INFINITY {
+            return;
+        }
+        let mut m = 0;
+        for i in 0..self.edge_count {
+            if let Some(&e) = self.edges.get(i)
+                && e.inv_len2 < f64::INFINITY
+            {
+                if let Some(slot) = self.edges.get_mut(m) {
+                    *slot = e;
+                }
+                m += 1;
+            }
+        }
+        self.edge_count = m;
     }
 
     /// Vertices, counter-clockwise, metres.
@@ -407,29 +433,20 @@ impl<const N: usize> ConvexPolygon<N> {
     }
 }
 
-/// Caches the edge `a → b` in `edges[*m]` and moves `*m` past it only when the edge has
-/// a length (no branch: one edge per vertex at most, so the slot exists); returns its
-/// shoelace term `a × b` (m²).
+/// Caches the edge `a → b` in `e`, adds its `inv_len2` to `*inv_sum` (for
+/// [`ConvexPolygon::drop_empty_edges`]); returns its shoelace term `a × b` (m²).
 #[inline(always)]
-fn cache_edge<const N: usize>(
-    edges: &mut [Edge; N],
-    m: &mut usize,
-    a: Vector2<f64>,
-    b: Vector2<f64>,
-) -> f64 {
+fn cache_edge(e: &mut Edge, inv_sum: &mut f64, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
     let along = b - a;
-    // 1/len2 = ∞ for a length too small to square (subnormal): left out too.
-    // (`inv_len2 < ∞` alone is `len2 > 0 && inv_len2 < ∞`: a sum of squares is +0 or
-    // more, or NaN, whose inverse is NaN.)
+    // 1/len2 = ∞ for a length too small to square (subnormal): dropped too. (A sum of
+    // squares is +0 or more, or NaN, whose inverse is NaN.)
     let inv_len2 = 1.0 / along.norm_squared();
-    if let Some(e) = edges.get_mut(*m) {
-        *e = Edge {
-            start: a,
-            along,
-            inv_len2,
-        };
-    }
-    *m += usize::from(inv_len2 < f64::INFINITY);
+    *e = Edge {
+        start: a,
+        along,
+        inv_len2,
+    };
+    *inv_sum += inv_len2;
     a.x * b.y - b.x * a.y
 }
 

@@ -5,7 +5,8 @@
 //! duplicates, ±0, collinear runs, NaN/∞, subnormals, huge offsets with mm features; two
 //! runs of grid points with ties between them; two rectangles; two 5-point feet; one
 //! rectangle and one foot counter-clockwise (the `update_hull_ccw` cases, the foot's
-//! often with one point inside).
+//! often with one point inside); hulls with edges too short to square and deserialised
+//! polygons with repeated vertices (edges left out of the cache).
 
 mod oracle;
 
@@ -341,5 +342,51 @@ fn corner_cases_match_the_oracle() {
     for pts in &cases {
         check_all(pts, &cases[5], &probes).unwrap();
         check_all(pts, &[], &probes).unwrap();
+    }
+}
+
+/// Hulls with edges too short to square (1/len² = ∞: left out of the cache), one of
+/// them or all, and deserialised polygons with repeated vertices (zero-length edges):
+/// the same cache as the oracle's, seen through the signed distances. (The chain keeps
+/// an edge of length d only when d·L exceeds L²·10⁻¹², so this takes an extent L
+/// below ~10⁻¹⁴⁰ m.)
+#[test]
+fn edges_without_length_match_the_oracle() {
+    let v = |x: f64, y: f64| Vector2::new(x, y);
+    let (d, l) = (1e-160, 1e-150);
+    let hulls: Vec<Vec<Vector2<f64>>> = vec![
+        vec![v(0.0, 0.0), v(d, 0.0), v(0.0, l)],
+        vec![v(0.0, 0.0), v(d, 0.0), v(l, l), v(0.0, l)],
+        vec![v(l, l), v(0.0, l), v(0.0, 0.0), v(d, 0.0), v(l, 0.5 * l)],
+        vec![v(0.0, 0.0), v(d, 0.0), v(0.0, d)],
+    ];
+    let probes = [
+        v(0.3 * l, 0.3 * l),
+        v(-l, 0.0),
+        v(0.5 * d, -d),
+        v(2.0 * l, 2.0 * l),
+    ];
+    for pts in &hulls {
+        check_all(pts, &hulls[1], &probes).unwrap();
+        check_all(pts, &[], &probes).unwrap();
+    }
+    // Deserialised: any vertices, repeats too (the cache rebuilt from them).
+    let polygons = [
+        "[[0.0,0.0],[1.0,0.0],[1.0,0.0],[1.0,1.0],[0.0,1.0]]",
+        "[[0.0,0.0],[1.0,0.0],[1.0,1.0],[0.0,1.0],[0.0,0.0]]",
+        "[[0.0,0.0],[0.0,0.0],[0.0,0.0]]",
+        "[[0.0,0.0],[1e-160,0.0],[1e-150,1e-150],[0.0,1e-150]]",
+    ];
+    let far = [v(0.5, 0.5), v(-1.0, 0.25), v(2.0, 3.0), v(0.3 * l, 0.3 * l)];
+    for json in polygons {
+        let json = format!("{{\"vertices\":{json}}}");
+        let new: ConvexPolygon<12> = serde_json::from_str(&json).unwrap();
+        let old: Old<12> = serde_json::from_str(&json).unwrap();
+        let seen = |one: &dyn Fn(&Vector2<f64>) -> f64, four: [f64; 4]| distances(one, four, &far);
+        assert_eq!(
+            seen(&|p| new.signed_distance(p), new.signed_distances(&far)),
+            seen(&|p| old.signed_distance(p), old.signed_distances(&far)),
+            "{json}"
+        );
     }
 }
