@@ -1,5 +1,6 @@
 //! Zero heap allocations per sample after set-up: a counting global allocator around
-//! the front end and the assessor on a real trial (or a synthetic one without data).
+//! the front end and the assessor on a real trial (skipped, saying so, without
+//! `../shared/data/`).
 #![allow(missing_docs, unsafe_code)]
 
 mod common;
