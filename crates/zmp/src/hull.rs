@@ -252,21 +252,27 @@ fn chains(
 /// confirmed: fewer than 3 or more than `N` points, a non-finite one, a turn
 /// `orient(p[i-1], p[i], p[i+1]) <= 2·tol.area` at more than one vertex, or at one
 /// vertex that is not clearly inside the others ([`clearly_inside`]; it is left out then,
-/// e.g. a toe marker behind the line of the metatarsal heads).
+/// e.g. a toe marker behind the line of the metatarsal heads), or a fan from the first
+/// sorted point that does not turn clearly left ([`fan_turns_left`]: a star winding
+/// twice).
 ///
 /// Why the vertices are then the chain's: the computed orient of any three of these
 /// points is within 8ε·L² of the exact value (differences of floats are correctly
 /// rounded, relative to the difference), far below tol.area = L²·10⁻¹²; every exact
-/// consecutive turn therefore exceeds tol.area by more than that error, and so does the
-/// exact orient of any three vertices in counter-clockwise order (the smallest triangle
-/// on the vertices of a convex polygon has three consecutive ones: the distance to a
-/// chord or an edge line is unimodal along the boundary). So each of the chain's tests
-/// comes out as in exact arithmetic, where the chain keeps every vertex of a strictly
-/// convex polygon, counter-clockwise from the sorted first. With one point p left out,
-/// every orient of p and two vertices is clearly away from zero too (whatever the order
-/// of the three the chain takes, its computed value has the sign of the exact one and
-/// exceeds tol.area in size), and p is clearly inside: each test again comes out as in
-/// exact arithmetic, where the chain of points no three collinear is the exact hull.
+/// consecutive turn therefore exceeds tol.area by more than that error, the exact fan
+/// triangles are positive, and so the vertices are a strictly convex polygon winding
+/// once ([`fan_turns_left`] says why). Then the exact orient of any three vertices in
+/// counter-clockwise order exceeds tol.area by more than the error too (the smallest
+/// triangle on the vertices of a convex polygon has three consecutive ones: the
+/// distance to a chord or an edge line is unimodal along the boundary). So each of the
+/// chain's tests comes out as in exact arithmetic, where the chain keeps every vertex of
+/// a strictly convex polygon, counter-clockwise from the sorted first. With one point p
+/// left out (the others a strictly convex polygon as above, by [`clearly_inside`]'s
+/// turns and the fan), every orient of p and two vertices is clearly away from zero
+/// too (whatever the order of the three the chain takes, its computed value has the
+/// sign of the exact one and exceeds tol.area in size), and p is clearly inside: each
+/// test again comes out as in exact arithmetic, where the chain of points no three
+/// collinear is the exact hull.
 pub(crate) fn convex_ccw<const N: usize>(
     points: &[Vector2<f64>],
     poly: &mut ConvexPolygon<N>,
@@ -309,10 +315,8 @@ pub(crate) fn convex_ccw<const N: usize>(
         *slot = *p;
     }
     let v = slots.get_mut(..n)?;
-    // The one vertex whose turn is not clearly convex, if any, and whether (x, y) rises
-    // from v[0] and then falls back (as `winds_once`, in the same pass).
+    // The one vertex whose turn is not clearly convex, if any.
     let mut dent = None;
-    let (mut rising, mut once) = (true, true);
     let (mut a, mut b) = (*v.get(n - 2)?, *v.get(n - 1)?);
     for (k, c) in v.iter().enumerate() {
         if orient(&a, &b, c) <= limit {
@@ -322,19 +326,10 @@ pub(crate) fn convex_ccw<const N: usize>(
             // Vertex b: the one before c.
             dent = Some(k.checked_sub(1).unwrap_or(n - 1));
         }
-        // Step b → c (the first closes the polygon onto the first sorted point).
-        if k > 0 {
-            if before(&b, c) {
-                once &= rising;
-            } else {
-                rising = false;
-                once &= before(c, &b);
-            }
-        }
         (a, b) = (b, *c);
     }
     let m = match dent {
-        None if once => {
+        None if fan_turns_left(v, limit) => {
             *len = n;
             return Some(tol);
         }
@@ -354,32 +349,33 @@ pub(crate) fn convex_ccw<const N: usize>(
             n - 1
         }
     };
-    if !winds_once(v.get(..m)?) {
+    if !fan_turns_left(v.get(..m)?, limit) {
         return None;
     }
     *len = m;
     Some(tol)
 }
 
-/// Left turns all round, and (x, y) rising from the first sorted point `v[0]` to the
-/// last and falling back: a simple convex polygon turning once (left turns alone allow
-/// a star that winds twice).
-fn winds_once(v: &[Vector2<f64>]) -> bool {
-    let mut rising = true;
-    for pair in v.windows(2) {
-        let [b, c] = pair else { return false };
-        if before(b, c) {
-            if !rising {
-                return false;
-            }
-        } else {
-            rising = false;
-            if !before(c, b) {
-                return false;
-            }
-        }
-    }
-    true
+/// `orient(v[0], v[k], v[k + 1]) > limit` (m²) for 2 ≤ k ≤ n − 3: with every turn of
+/// the polygon `v` more than `limit` (the fan's other triangles, k = 1 and n − 2, are
+/// the turns at v[1] and v[n − 1]), a simple convex polygon winding once (left turns
+/// alone allow a star winding twice, from 5 vertices on). Three or four vertices need no
+/// test.
+///
+/// Why: v[0] is the first sorted point, so every other vertex has a greater x, or the
+/// same x and a greater y: the rays from v[0] to them lie in a half-turn, open below
+/// (from −90° to +90°). Each positive fan triangle turns the ray counter-clockwise by
+/// less than a half-turn, so the rays' angles rise strictly, the triangles do not
+/// overlap and the polygon is simple; a simple polygon turning left at every vertex is
+/// strictly convex. (Computed values above `limit` = 2·tol.area are positive exactly,
+/// as in [`convex_ccw`].)
+fn fan_turns_left(v: &[Vector2<f64>], limit: f64) -> bool {
+    let [o, _, inner @ .., _] = v else {
+        return false;
+    };
+    inner
+        .windows(2)
+        .all(|w| matches!(w, [b, c] if orient(o, b, c) > limit))
 }
 
 /// `p` clearly inside the polygon `q` (counter-clockwise, at least 3 vertices), clearly
