@@ -113,6 +113,69 @@ pub fn write_reason(r: Reason, out: &mut String) {
     }
 }
 
+/// The legend of a verdict's `substitutions` bit set: (bit value, what stood in for what),
+/// one entry per [`poise::Substitutions`] constant, in bit order. Names use Plug-in
+/// Gait-style tags for the roles (SACR sacrum, L/R PSI posterior iliac spines, MT1/MT2/MT5
+/// metatarsal heads, TOE forefoot point), whatever the labels of the log; they hold no
+/// comma, so a CSV cell of them joined by `;` needs no quoting.
+pub const SUBSTITUTION_NAMES: [(u32, &str); 11] = [
+    (poise::Substitutions::SACRUM_FOR_PSIS, "SACR for LPSI/RPSI"),
+    (poise::Substitutions::LEFT_MT2_FOR_MT1, "LMT2 for LMT1"),
+    (poise::Substitutions::LEFT_MT2_FOR_MT5, "LMT2 for LMT5"),
+    (poise::Substitutions::LEFT_TOE_FOR_MT2, "LTOE for LMT2"),
+    (poise::Substitutions::LEFT_MT2_FOR_TOE, "LMT2 for LTOE"),
+    (
+        poise::Substitutions::LEFT_MT_MID_FOR_TOE,
+        "LMT1/LMT5 midpoint for LTOE",
+    ),
+    (poise::Substitutions::RIGHT_MT2_FOR_MT1, "RMT2 for RMT1"),
+    (poise::Substitutions::RIGHT_MT2_FOR_MT5, "RMT2 for RMT5"),
+    (poise::Substitutions::RIGHT_TOE_FOR_MT2, "RTOE for RMT2"),
+    (poise::Substitutions::RIGHT_MT2_FOR_TOE, "RMT2 for RTOE"),
+    (
+        poise::Substitutions::RIGHT_MT_MID_FOR_TOE,
+        "RMT1/RMT5 midpoint for RTOE",
+    ),
+];
+
+/// Writes the names ([`SUBSTITUTION_NAMES`]) of the substitutions in `bits`, separated by
+/// `;`, in bit order; nothing when `bits` is 0. A bit without a name (a newer core) is
+/// written as `bit<n>` rather than dropped: a substitution is never silent. Allocates
+/// nothing.
+///
+/// # Errors
+/// The writer's error.
+pub fn write_substitutions(bits: u32, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    let mut first = true;
+    for n in 0..u32::BITS {
+        let bit = 1_u32 << n;
+        if bits & bit == 0 {
+            continue;
+        }
+        if !first {
+            w.write_all(b";")?;
+        }
+        first = false;
+        match SUBSTITUTION_NAMES.iter().find(|(b, _)| *b == bit) {
+            Some((_, name)) => w.write_all(name.as_bytes())?,
+            None => write!(w, "bit{n}")?,
+        }
+    }
+    Ok(())
+}
+
+/// The name of one substitution bit (`bit` a single set bit), `bit<n>` when unnamed.
+#[must_use]
+pub fn substitution_name(bit: u32) -> Cow<'static, str> {
+    SUBSTITUTION_NAMES
+        .iter()
+        .find(|(b, _)| *b == bit)
+        .map_or_else(
+            || Cow::Owned(format!("bit{}", bit.trailing_zeros())),
+            |(_, name)| Cow::Borrowed(*name),
+        )
+}
+
 /// Schema name of the CDR verdict (ROS 2 `poise/msg/Verdict`).
 pub const VERDICT_CDR: &str = "poise/msg/Verdict";
 
@@ -240,7 +303,8 @@ pub struct VerdictMsg<'a> {
     pub swing_clamped: bool,
     /// XCoM margin the planned landing would make, m.
     pub landing_margin: Option<f64>,
-    /// Marker substitutions (bit set, see `poise::Substitutions`).
+    /// Marker substitutions (bit set, see `poise::Substitutions`; names in
+    /// [`SUBSTITUTION_NAMES`]).
     pub substitutions: u32,
 }
 
@@ -339,7 +403,8 @@ pub const VERDICT_SCHEMA: &str = r##"{
     "swing_landing": {"$ref": "#/$defs/xy", "description": "planned landing of the swing foot (eq. 7), m"},
     "swing_clamped": {"type": "boolean"},
     "landing_margin": {"$ref": "#/$defs/num", "description": "XCoM margin after the planned landing, m"},
-    "substitutions": {"type": "integer", "description": "marker substitutions, bit set"}
+    "substitutions": {"type": "integer", "minimum": 0,
+      "description": "marker substitutions behind this sample, bit set (0: none); a set bit is what stood in for what. Legend (value: meaning): 1 SACR for LPSI/RPSI (the sacrum for both posterior iliac spines, eq. B.1 with SACR twice); 2 LMT2 for LMT1; 4 LMT2 for LMT5; 8 LTOE for LMT2 (the toe marker for the 2nd metatarsal head, in the CoP or as its forefoot point); 16 LMT2 for LTOE (forefoot point); 32 LMT1/LMT5 midpoint for LTOE (forefoot point); 64 RMT2 for RMT1; 128 RMT2 for RMT5; 256 RTOE for RMT2; 512 RMT2 for RTOE; 1024 RMT1/RMT5 midpoint for RTOE. The CSV of poise assess writes the same names, ';'-separated, in its substitutions column."}
   },
   "$defs": {
     "num": {"type": ["number", "null"]},

@@ -38,6 +38,10 @@ pub trait Sink {
     /// The subject being assessed: at the start, and again when the log's `/subject`
     /// message replaces it (before the first sample).
     fn subject(&mut self, _subject: &Subject) {}
+    /// The substitutions that checking the marker mapping decided (a
+    /// [`poise::Substitutions`] bit set): the log has no marker for these roles, so every
+    /// frame substitutes them. Called once, when the front end is built.
+    fn mapping_substitutions(&mut self, _bits: u32) {}
 }
 
 /// How to read markers and whom they belong to.
@@ -161,7 +165,7 @@ impl Engine {
         self.labels = labels;
     }
 
-    fn build_frontend(&mut self, rate: f64) {
+    fn build_frontend(&mut self, rate: f64, sink: &mut impl Sink) {
         let labels = || self.labels.iter().map(String::as_str);
         let mut map = MarkerMap::resolve(self.settings.preset, labels());
         for (role, label) in &self.settings.roles {
@@ -173,9 +177,13 @@ impl Engine {
                 return;
             }
         }
-        if let Err(e) = map.check() {
-            self.setup_error = Some(format!("marker set ({:?}): {e}", self.settings.preset));
-            return;
+        match map.check() {
+            // Reported, never silent: the summary lists them beside the per-sample counts.
+            Ok(subs) => sink.mapping_substitutions(subs.0),
+            Err(e) => {
+                self.setup_error = Some(format!("marker set ({:?}): {e}", self.settings.preset));
+                return;
+            }
         }
         match MarkerFrontEnd::new(self.settings.frontend, map, rate) {
             Ok(fe) => self.frontend = Some(fe),
@@ -201,7 +209,7 @@ impl Engine {
                     } else {
                         SINGLE_FRAME_RATE
                     };
-                    self.build_frontend(rate);
+                    self.build_frontend(rate, sink);
                     self.enter(first, sink)?;
                 }
             }
@@ -252,7 +260,7 @@ impl Engine {
     /// A sink error.
     pub fn finish(&mut self, sink: &mut impl Sink) -> anyhow::Result<()> {
         if let Some(first) = self.first.take() {
-            self.build_frontend(SINGLE_FRAME_RATE);
+            self.build_frontend(SINGLE_FRAME_RATE, sink);
             self.enter(first, sink)?;
         }
         while let Some(s) = self.frontend.as_mut().and_then(MarkerFrontEnd::finish) {

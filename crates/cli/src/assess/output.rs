@@ -11,12 +11,12 @@ use poise::{GaitEvent, Sample, Subject, Verdict};
 
 use super::engine::Sink;
 use super::scene::{self, SceneWriter};
-use super::summary::Summary;
+use super::summary::{Summary, detector_name};
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
-use crate::schema::{self, GaitEventMsg, Time};
+use crate::schema::{self, Time};
 use crate::verdict::{
     VerdictEncoding, VerdictMsg, append_verdict_cdr, class_name, phase_name, write_json,
-    write_reason,
+    write_reason, write_substitutions,
 };
 
 /// Topic of the verdicts.
@@ -104,7 +104,8 @@ struct McapSink {
 
 /// The CSV columns.
 pub const CSV_HEADER: &str = "log_time_ns,t,source,class,reason,phase,com_x,com_y,com_z,xcom_x,xcom_y,com_margin,xcom_margin,\
-capture_margin,zmp_x,zmp_y,zmp_margin,cop_x,cop_y,cop_margin,mos_ml_left,mos_ml_right,step_length_required,landing_margin,potential_energy";
+capture_margin,zmp_x,zmp_y,zmp_margin,cop_x,cop_y,cop_margin,mos_ml_left,mos_ml_right,step_length_required,landing_margin,potential_energy,\
+substitutions";
 
 /// Reused per-sample buffers.
 #[derive(Default)]
@@ -320,6 +321,10 @@ impl Sink for Outputs {
             ] {
                 cell(w, x)?;
             }
+            // Names, `;`-separated (empty: none): readable in a spreadsheet, and
+            // `str.contains("SACR for")` in pandas; none holds a comma.
+            w.write_all(b",")?;
+            write_substitutions(v.substitutions.0, w)?;
             w.write_all(b"\n")?;
         }
         Ok(())
@@ -337,13 +342,18 @@ impl Sink for Outputs {
         topic.clone_into(&mut self.topics[i]);
     }
 
+    fn mapping_substitutions(&mut self, bits: u32) {
+        self.summary.mapping_substitutions(bits);
+    }
+
     fn event(&mut self, e: &GaitEvent) -> anyhow::Result<()> {
         self.summary.event(e);
         if let Some(m) = self.mcap.as_mut() {
-            let msg = GaitEventMsg {
+            let msg = DetectedEventMsg {
                 timestamp: Time::from_seconds(e.t),
                 label: format!("{:?}", e.kind),
                 context: format!("{:?}", e.side),
+                detector: detector_name(e.detector),
             };
             m.out.write(
                 m.events,
@@ -353,6 +363,17 @@ impl Sink for Outputs {
         }
         Ok(())
     }
+}
+
+/// A `poise.GaitEvent` on `/poise/events`: the recorded-event fields plus the detector
+/// that found it (each of the three reports every step, so a reader keeps one).
+#[derive(serde::Serialize)]
+struct DetectedEventMsg {
+    timestamp: Time,
+    label: String,
+    context: String,
+    /// `heel_toe`, `zeni` or `force`.
+    detector: &'static str,
 }
 
 /// Quotes a CSV field when it holds a comma or a quote.

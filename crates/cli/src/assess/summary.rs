@@ -3,11 +3,45 @@
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 
-use poise::{GaitEvent, Verdict, VerdictClass};
+use poise::{Detector, GaitEvent, Verdict, VerdictClass};
 
 use crate::mcap_io::{ReadEnd, SkippedChunk};
 use crate::schema::{GaitEventMsg, Time};
-use crate::verdict::{CLASSES, class_name};
+use crate::verdict::{CLASSES, class_name, substitution_name};
+
+/// The event detectors, in the order of [`Summary::detected_events`] and of the table.
+pub const DETECTORS: [Detector; 3] = [Detector::HeelToe, Detector::Zeni, Detector::Force];
+
+/// Snake-case name of a detector, as written in the `detector` field of `/poise/events`.
+#[must_use]
+pub fn detector_name(d: Detector) -> &'static str {
+    match d {
+        Detector::HeelToe => "heel_toe",
+        Detector::Zeni => "zeni",
+        Detector::Force => "force",
+    }
+}
+
+/// How the summary table names a detector.
+fn detector_title(d: Detector) -> &'static str {
+    match d {
+        Detector::HeelToe => "heel/toe",
+        Detector::Zeni => "Zeni",
+        Detector::Force => "force",
+    }
+}
+
+/// Use of one marker substitution over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SubstitutionUse {
+    /// Verdicts whose sample made it.
+    pub samples: u64,
+    /// Log time of the first of them, ns.
+    pub first_ns: u64,
+    /// Whether checking the marker mapping decided it (the log has no marker for the role,
+    /// so every frame needs it).
+    pub by_mapping: bool,
+}
 
 /// A minimum and the log time where it occurred.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -46,8 +80,11 @@ pub struct Summary {
     pub min_cop: MinAt,
     /// Invalid samples: reason → (count, first log time).
     pub invalid: BTreeMap<String, (u64, u64)>,
-    /// Gait events detected by the core: (kind, side) → count.
-    pub detected_events: BTreeMap<String, u64>,
+    /// Gait events detected by the core, per detector ([`DETECTORS`] order):
+    /// "side kind" → count.
+    pub detected_events: [BTreeMap<String, u64>; 3],
+    /// Marker substitutions, per bit of `poise::Substitutions` (index: bit number).
+    pub substitutions: [SubstitutionUse; 32],
     /// Gait events in the file: label and context → count.
     pub file_events: BTreeMap<String, u64>,
     /// Damaged chunks skipped.
@@ -79,6 +116,17 @@ impl Summary {
         self.min_com.add(v.com_margin, log_ns);
         self.min_capture.add(v.capture_margin, log_ns);
         self.min_cop.add(v.cop_margin, log_ns);
+        let mut bits = v.substitutions.0;
+        while bits != 0 {
+            let n = bits.trailing_zeros();
+            bits &= bits - 1;
+            if let Some(u) = self.substitutions.get_mut(n as usize) {
+                if u.samples == 0 {
+                    u.first_ns = log_ns;
+                }
+                u.samples += 1;
+            }
+        }
         if v.class == VerdictClass::InvalidInput {
             // Look up before inserting: a known reason costs no allocation.
             match self.invalid.get_mut(reason) {
@@ -90,12 +138,21 @@ impl Summary {
         }
     }
 
-    /// Counts one detected event.
+    /// Counts one detected event, under its detector.
     pub fn event(&mut self, e: &GaitEvent) {
-        *self
-            .detected_events
+        let i = DETECTORS.iter().position(|d| *d == e.detector).unwrap_or(0);
+        *self.detected_events[i]
             .entry(format!("{:?} {:?}", e.side, e.kind))
             .or_insert(0) += 1;
+    }
+
+    /// Marks the substitutions that checking the marker mapping decided (a bit set).
+    pub fn mapping_substitutions(&mut self, bits: u32) {
+        for (n, u) in self.substitutions.iter_mut().enumerate() {
+            if bits & (1 << n) != 0 {
+                u.by_mapping = true;
+            }
+        }
     }
 
     /// Counts one event from the file.
@@ -143,13 +200,14 @@ impl Summary {
                 let _ = writeln!(s, "min {name:<15} {v:>+9.4} m at {}", t(m.at_ns));
             }
         }
-        if !self.detected_events.is_empty() {
-            let ev: Vec<String> = self
-                .detected_events
-                .iter()
-                .map(|(k, n)| format!("{k} {n}"))
-                .collect();
-            let _ = writeln!(s, "gait events (detected)  {}", ev.join(", "));
+        // Each detector on its own line: the three see the same feet, so their sum
+        // would count every step up to three times.
+        for (d, events) in DETECTORS.iter().zip(&self.detected_events) {
+            if !events.is_empty() {
+                let ev: Vec<String> = events.iter().map(|(k, n)| format!("{k} {n}")).collect();
+                let what = format!("gait events ({})", detector_title(*d));
+                let _ = writeln!(s, "{what:<23} {}", ev.join(", "));
+            }
         }
         if !self.file_events.is_empty() {
             let ev: Vec<String> = self
@@ -158,6 +216,31 @@ impl Summary {
                 .map(|(k, n)| format!("{k} {n}"))
                 .collect();
             let _ = writeln!(s, "gait events (in file)   {}", ev.join(", "));
+        }
+        for (n, u) in self.substitutions.iter().enumerate() {
+            if u.samples == 0 && !u.by_mapping {
+                continue;
+            }
+            let name = substitution_name(1 << n);
+            let pct = if self.verdicts > 0 {
+                100.0 * u.samples as f64 / self.verdicts as f64
+            } else {
+                0.0
+            };
+            let _ = write!(
+                s,
+                "substitution {name:<27} {:>9} samples {pct:5.1} %",
+                u.samples
+            );
+            if u.samples > 0 {
+                let _ = write!(s, " from {}", t(u.first_ns));
+            }
+            if u.by_mapping {
+                // The name's "X for Y": the marker set has no Y, so every frame needs it.
+                let stood_for = name.rsplit(" for ").next().unwrap_or("the role");
+                let _ = write!(s, " (the marker set has no {stood_for})");
+            }
+            s.push('\n');
         }
         if !self.invalid.is_empty() {
             let _ = writeln!(s, "invalid samples by reason:");
@@ -224,5 +307,6 @@ impl Summary {
         self.min_cop = other.min_cop;
         self.invalid.clone_from(&other.invalid);
         self.detected_events.clone_from(&other.detected_events);
+        self.substitutions = other.substitutions;
     }
 }

@@ -71,13 +71,14 @@ pub const EVENT_SCHEMA: &str = concat!(
     r##"{
   "$schema": "https://json-schema.org/draft/2020-12/schema",
   "title": "poise.GaitEvent",
-  "description": "A gait event marked in the recording.",
+  "description": "A gait event: marked in the recording, or (on /poise/events of poise assess) detected by poise, with the detector that found it.",
   "type": "object",
   "required": ["timestamp", "label", "context"],
   "properties": {
     "timestamp": {"$ref": "#/$defs/time"},
-    "label": {"type": "string", "description": "e.g. Foot Strike, Foot Off"},
-    "context": {"type": "string", "description": "Left, Right or empty"}
+    "label": {"type": "string", "description": "e.g. Foot Strike, Foot Off; detected: FootStrike, FootOff, HeelRise"},
+    "context": {"type": "string", "description": "Left, Right or empty"},
+    "detector": {"enum": ["heel_toe", "zeni", "force"], "description": "detected events only: heel/toe state machine (seed 001 section 8.1), Zeni et al. 2008 coordinate method, or force-plate threshold; each detector reports every step, so count one"}
   },
   "##,
     defs!(),

@@ -43,7 +43,7 @@ float64 step_length_required       # m
 float64[2] step_target             # where the step must land, m
 float64[2] swing_landing           # planned landing of the swing foot (eq. 7), m
 float64 landing_margin             # XCoM margin after the planned landing, m
-uint32 substitutions               # marker substitutions, bit set
+uint32 substitutions               # marker substitutions, bit set (legend: poise.Verdict JSON Schema)
 bool swing_clamped                 # whether eq. 7 was clamped
 ================================================================================
 MSG: builtin_interfaces/Time

@@ -196,3 +196,36 @@ fn direct_cdr_encoding_is_the_message_encoding() {
         }
     }
 }
+
+#[test]
+fn substitution_names_follow_the_bits_and_the_schema_legend() {
+    let mut out = Vec::new();
+    write_substitutions(0, &mut out).expect("write");
+    assert!(out.is_empty(), "no substitution: an empty cell");
+    write_substitutions(463, &mut out).expect("write");
+    assert_eq!(
+        String::from_utf8(out).expect("utf-8"),
+        "SACR for LPSI/RPSI;LMT2 for LMT1;LMT2 for LMT5;LTOE for LMT2;RMT2 for RMT1;\
+         RMT2 for RMT5;RTOE for RMT2"
+    );
+    // An unnamed bit is written, not dropped.
+    let mut out = Vec::new();
+    write_substitutions(1 | 1 << 20, &mut out).expect("write");
+    assert_eq!(out, b"SACR for LPSI/RPSI;bit20");
+    assert_eq!(substitution_name(1 << 20), "bit20");
+    // One name per bit, in bit order; no comma (the CSV cell is unquoted); each in the
+    // JSON Schema's legend with its value.
+    let schema: serde_json::Value = serde_json::from_str(VERDICT_SCHEMA).expect("schema");
+    let legend = schema["properties"]["substitutions"]["description"]
+        .as_str()
+        .expect("legend");
+    for (n, (bit, name)) in SUBSTITUTION_NAMES.iter().enumerate() {
+        assert_eq!(*bit, 1 << n);
+        assert_eq!(substitution_name(*bit), *name);
+        assert!(!name.contains([',', ';', '"']), "{name}");
+        assert!(
+            legend.contains(&format!("{bit} {name}")),
+            "{name}: {legend}"
+        );
+    }
+}
