@@ -36,9 +36,10 @@ pub fn support_polygon(support: &mut SupportPolygon, s: &Sample, subject: &Subje
     for (i, f) in s.feet.iter().enumerate() {
         if f.contact.loaded().unwrap_or(!any_known) {
             let (points, count) = foot_points(f, subject);
-            // All five slots (a rectangle's fifth is overwritten or not read).
-            for (slot, p) in pts.get_mut(n..).unwrap_or(&mut []).iter_mut().zip(points) {
-                *slot = p;
+            // All five slots (a rectangle's fifth is overwritten or not read), as one
+            // fixed-size copy (n is 0, 4 or 5 here: always in bounds).
+            if let Some(slots) = pts.get_mut(n..n + 5) {
+                slots.copy_from_slice(&points);
             }
             n += count;
             feet += 1;
