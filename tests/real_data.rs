@@ -59,38 +59,162 @@ fn rms(v: &[f64]) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
 }
 
-/// Median |error| (ms) and hits of `det` against the annotated events of `kind`.
-fn event_error(t: &common::Trial, r: &Run, det: Detector, kind: EventKind) -> (f64, usize, usize) {
+/// How near (s) a detection must be to an annotated event of its kind and side to match
+/// it. Same-side events of one kind are a stride (~1 s) apart, so no detection can match
+/// two annotations.
+const WINDOW: f64 = 0.2;
+
+/// Force on plates (N) above which a plate is loaded: the force detector's default.
+const LOADED: f64 = 20.0;
+
+/// Annotations this near the first frame (s) are out of reach: the Schreiber-Moissenet
+/// trials start 0.05 s before an annotated foot strike (test_small 0.01 s before a foot
+/// off), and Zeni's heel maximum comes ~33 ms before the annotation (its median signed
+/// error), in the first two frames: the signal starts at or just past it, so it is no
+/// local maximum the picker can confirm.
+const EDGE_START: f64 = 0.1;
+
+/// Annotations this near the last frame (s) are out of reach: a causal detector confirms
+/// them up to its bound later (Zeni's `max_delay` 0.15 s), after the recording ends
+/// (2015043_C4_04 ends 0.02 s after its last annotated foot strike).
+const EDGE_END: f64 = 0.15;
+
+/// One detector's events of one kind against the annotated ones of a file.
+struct Match {
+    /// |detected − annotated| (ms) of each matched annotation.
+    errs: Vec<f64>,
+    /// Annotated events.
+    total: usize,
+    /// Annotated events the detector can see: for the marker detectors those at least
+    /// `EDGE_START` after the first frame and `EDGE_END` before the last; for the force
+    /// detector those with a plate crossing `LOADED` the right way, between two frames of
+    /// the recording, within `WINDOW` (the plates lie under some steps only).
+    reachable: usize,
+    /// Detections in the annotated span of their kind and side (first − `WINDOW` to
+    /// last + `WINDOW`: the annotations cover part of each trial only) that match no
+    /// annotation.
+    false_pos: usize,
+    /// Detections in the annotated span.
+    in_span: usize,
+}
+
+impl Match {
+    fn hits(&self) -> usize {
+        self.errs.len()
+    }
+
+    /// Hits over reachable annotations (1 when none is reachable). Hits on annotations
+    /// out of reach count too, so this can exceed 1.
+    fn hit_rate(&self) -> f64 {
+        if self.reachable == 0 {
+            1.0
+        } else {
+            self.hits() as f64 / self.reachable as f64
+        }
+    }
+
+    /// Median |error| (ms); NaN without hits.
+    fn median(&self) -> f64 {
+        median(&mut self.errs.clone())
+    }
+
+    /// Quartiles and maximum of |error| (ms), nearest rank.
+    fn quartiles(&self) -> [f64; 4] {
+        let mut v = self.errs.clone();
+        v.sort_by(|a, b| a.total_cmp(b));
+        let at = |q: f64| {
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v[((v.len() - 1) as f64 * q).round() as usize]
+            }
+        };
+        [at(0.25), at(0.5), at(0.75), at(1.0)]
+    }
+}
+
+/// `det`'s events of `kind` against the annotated ones.
+fn event_match(t: &common::Trial, r: &Run, det: Detector, kind: EventKind) -> Match {
     let label = if kind == EventKind::FootStrike {
         "Foot Strike"
     } else {
         "Foot Off"
     };
-    let mut errs = Vec::new();
-    let mut total = 0;
-    for (ctx, lab, te) in &t.events {
-        if !lab.starts_with(label) {
-            continue;
-        }
-        let side = if ctx.starts_with('L') {
-            Side::Left
-        } else {
-            Side::Right
-        };
-        total += 1;
-        let best = r
+    let mut m = Match {
+        errs: Vec::new(),
+        total: 0,
+        reachable: 0,
+        false_pos: 0,
+        in_span: 0,
+    };
+    // A plate crossing `LOADED` upwards (strike) or downwards (off) within the window.
+    let crossing_near = |te: f64| {
+        (1..t.times.len()).any(|k| {
+            (t.times[k] - te).abs() <= WINDOW
+                && (0..t.n_plates).any(|i| {
+                    let fz = |k: usize| t.plates[k][i].map_or(0.0, |p| p.force.z);
+                    let (a, b) = (fz(k - 1), fz(k));
+                    if kind == EventKind::FootStrike {
+                        a <= LOADED && b > LOADED
+                    } else {
+                        a >= LOADED && b < LOADED
+                    }
+                })
+        })
+    };
+    for side in [Side::Left, Side::Right] {
+        let annotated: Vec<f64> = t
+            .events
+            .iter()
+            .filter(|(ctx, lab, _)| {
+                lab.starts_with(label) && ctx.starts_with('L') == (side == Side::Left)
+            })
+            .map(|e| e.2)
+            .collect();
+        let detected: Vec<f64> = r
             .events
             .iter()
             .filter(|e| e.detector == det && e.kind == kind && e.side == side)
-            .map(|e| e.t - te)
-            .min_by(|a, b| a.abs().total_cmp(&b.abs()));
-        if let Some(e) = best.filter(|e| e.abs() < 0.2) {
-            errs.push(e.abs() * 1000.0);
-            SIGNED.with(|v| v.borrow_mut().push((det, kind, e * 1000.0)));
+            .map(|e| e.t)
+            .collect();
+        let (start, end) = (
+            t.times.first().copied().unwrap_or(f64::NAN),
+            t.times.last().copied().unwrap_or(f64::NAN),
+        );
+        for &te in &annotated {
+            m.total += 1;
+            let reachable = if det == Detector::Force {
+                crossing_near(te)
+            } else {
+                te >= start + EDGE_START && te <= end - EDGE_END
+            };
+            m.reachable += usize::from(reachable);
+            let best = detected
+                .iter()
+                .map(|d| d - te)
+                .min_by(|a, b| a.abs().total_cmp(&b.abs()));
+            if let Some(e) = best.filter(|e| e.abs() <= WINDOW) {
+                m.errs.push(e.abs() * 1000.0);
+                SIGNED.with(|v| v.borrow_mut().push((det, kind, e * 1000.0)));
+            }
+        }
+        let (Some(first), Some(last)) = (
+            annotated.iter().copied().reduce(f64::min),
+            annotated.iter().copied().reduce(f64::max),
+        ) else {
+            continue;
+        };
+        for d in detected
+            .iter()
+            .filter(|d| **d >= first - WINDOW && **d <= last + WINDOW)
+        {
+            m.in_span += 1;
+            if !annotated.iter().any(|a| (d - a).abs() <= WINDOW) {
+                m.false_pos += 1;
+            }
         }
     }
-    let hits = errs.len();
-    (median(&mut errs), hits, total)
+    m
 }
 
 #[test]
@@ -100,6 +224,8 @@ fn every_recording_end_to_end() {
         return;
     }
     SIGNED.with(|v| v.borrow_mut().clear());
+    let mut event_rows = Vec::new();
+    let mut failures: Vec<String> = Vec::new();
     println!(
         "\n{:<38} {:>5} {:>4} {:>5} | FS ms HT/Zeni/Force (hits/n)        | FO ms HT/Zeni/Force (hits/n)        | {:>13} | {:>17} | {:>6} | {:>12}",
         "file",
@@ -138,26 +264,75 @@ fn every_recording_end_to_end() {
         // CoP in the saddle BoS during stance (whole body on the plates).
         let mut cells = Vec::new();
         for (kind, bound) in [(EventKind::FootStrike, 20.0), (EventKind::FootOff, 30.0)] {
+            let dets = [Detector::HeelToe, Detector::Zeni, Detector::Force];
+            let ms = dets.map(|det| event_match(&t, &r, det, kind));
             let mut s = String::new();
-            let mut best = f64::INFINITY;
-            for det in [Detector::HeelToe, Detector::Zeni, Detector::Force] {
-                let (m, h, n) = event_error(&t, &r, det, kind);
-                s += &format!("{:>5.0}({h}/{n}) ", m);
-                if m.is_finite() {
-                    best = best.min(m);
-                }
+            for m in &ms {
+                s += &format!("{:>5.0}({}/{}) ", m.median(), m.hits(), m.total);
             }
+            cells.push(s);
+            if t.events.is_empty() {
+                continue;
+            }
+            // The best detector: the lowest median |error| of those that find every
+            // annotated event they can see (HeelToe, with 1-3 of 4 foot strikes on the
+            // Schreiber-Moissenet trials, would otherwise win on one lucky hit).
+            let Some((det, m)) = dets
+                .iter()
+                .zip(&ms)
+                .filter(|(_, m)| m.median().is_finite() && m.hit_rate() >= 1.0)
+                .min_by(|a, b| a.1.median().total_cmp(&b.1.median()))
+            else {
+                failures.push(format!("{}: {kind:?}: no detector finds them all", t.name));
+                continue;
+            };
+            let q = m.quartiles();
+            event_rows.push(format!(
+                "{:<42} {:<10} {:<7} {:>2}/{:<2} of {:>2} {:>4.0}/{:>4.0}/{:>4.0}/{:>4.0}  {:>2} of {:>2}",
+                t.name,
+                format!("{kind:?}"),
+                format!("{det:?}"),
+                m.hits(),
+                m.reachable,
+                m.total,
+                q[0],
+                q[1],
+                q[2],
+                q[3],
+                m.false_pos,
+                m.in_span
+            ));
             // Stated exception: in 2015032_C4_03 (slowest walker, 3 annotated foot offs)
             // the best foot-off detector (Zeni) is 32 ms off, one frame over the bound.
             let excepted = kind == EventKind::FootOff && t.name.ends_with("2015032_C4_03.c3d");
-            if !t.events.is_empty() && !excepted {
-                assert!(
-                    best <= bound,
-                    "{}: best {kind:?} median {best} ms > {bound} ms",
-                    t.name
-                );
-            }
-            cells.push(s);
+            // Failures are gathered, so that the tables print whole before the test fails.
+            let mut check = |ok: bool, what: String| {
+                if !ok {
+                    failures.push(format!("{}: {kind:?}: {what}", t.name));
+                }
+            };
+            check(
+                excepted || m.median() <= bound,
+                format!("best ({det:?}) median {:.0} ms > {bound} ms", m.median()),
+            );
+            // The best detector (complete by choice) reports no event where the
+            // annotations say there is none.
+            check(
+                m.false_pos == 0,
+                format!("best ({det:?}) {} false detections", m.false_pos),
+            );
+            // Zeni, the marker detector that sees every step, finds every reachable one
+            // and nothing else, whichever detector is best.
+            let z = &ms[1];
+            check(
+                z.hit_rate() >= 1.0 && z.false_pos == 0,
+                format!(
+                    "Zeni {}/{} reachable hit, {} false",
+                    z.hits(),
+                    z.reachable,
+                    z.false_pos
+                ),
+            );
         }
         // ZMP vs plate CoP in single support with the whole body on the plates.
         let weight = t.subject.mass.unwrap_or(70.0) * 9.81;
@@ -231,6 +406,17 @@ fn every_recording_end_to_end() {
             sd
         );
     }
+    println!(
+        "\nbest detector per file and kind (lowest median of those finding every reachable one): hits/reachable of annotated within {:.0} ms, |error| quartiles/max ms, false detections of detections in the annotated span:",
+        WINDOW * 1000.0
+    );
+    println!(
+        "{:<42} {:<10} {:<7} {:<11} {:<23} false",
+        "file", "kind", "best", "hits", "|err| q1/med/q3/max"
+    );
+    for row in &event_rows {
+        println!("{row}");
+    }
     println!("\nsigned event error (detected − annotated), median over all files, ms:");
     SIGNED.with(|v| {
         for det in [Detector::HeelToe, Detector::Zeni, Detector::Force] {
@@ -264,6 +450,7 @@ fn every_recording_end_to_end() {
             );
         }
     });
+    assert!(failures.is_empty(), "gait events:\n{}", failures.join("\n"));
 }
 
 #[test]
