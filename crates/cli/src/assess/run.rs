@@ -40,6 +40,9 @@ pub struct Run<S: Sink> {
     /// PointStamped grouping: marker label → column, frame being collected and its stamp.
     point_columns: ChannelMap<usize>,
     point_frame: Option<(u64, Frame)>,
+    /// Why a PointStamped message logged before the next frame did not decode (that
+    /// frame's note).
+    point_note: Option<String>,
     /// Last message: (channel, log time), for the damage report.
     pub last: Option<(u16, u64)>,
     /// Take the subject from a `/subject` message (when none was given).
@@ -73,6 +76,7 @@ impl<S: Sink> Run<S> {
             early_plates: None,
             point_columns: ChannelMap::default(),
             point_frame: None,
+            point_note: None,
             last: None,
             subject_from_log: true,
             subject_used: None,
@@ -100,6 +104,9 @@ impl<S: Sink> Run<S> {
     /// # Errors
     /// A sink error.
     pub fn finish(&mut self) -> anyhow::Result<()> {
+        // The frame before the last PointStamped stamp may still be pending: it goes
+        // first, then the last stamp's frame (moving that in first would drop it).
+        self.flush_pending()?;
         if let Some((_, f)) = self.point_frame.take() {
             self.pending = Some(f);
         }
@@ -166,9 +173,13 @@ impl<S: Sink> Run<S> {
     }
 
     fn point_stamped(&mut self, h: &MessageHeader, data: &[u8]) -> anyhow::Result<()> {
-        let Ok(p) = crate::cdr::decode_point_stamped(data) else {
-            self.summary.undecodable_points += 1;
-            return Ok(());
+        let p = match crate::cdr::decode_point_stamped(data) {
+            Ok(p) => p,
+            Err(e) => {
+                self.summary.undecodable_points += 1;
+                self.undecodable_point(h, &e.to_string());
+                return Ok(());
+            }
         };
         if self.engine.labels.is_empty() {
             // The marker set: every PointStamped channel known now, in id order.
@@ -190,7 +201,21 @@ impl<S: Sink> Run<S> {
                 .set_labels(ids.into_iter().map(|(_, l)| l).collect());
         }
         let Some(&col) = self.point_columns.get(&h.channel_id) else {
-            self.summary.late_marker_topics += 1;
+            // The marker set (the front end's columns) was fixed at the first frame: this
+            // topic cannot join it. Say so once, by topic, and skip its messages.
+            if let Some(c) = self.channels.get_mut(&h.channel_id) {
+                c.kind = ChannelKind::Unsupported(format!(
+                    "marker topic declared after the first PointStamped frame (its first \
+                     message at log time {:.3} s): not one of the marker set's columns, its \
+                     messages are skipped",
+                    h.log_time as f64 * 1e-9
+                ));
+            }
+            *self
+                .summary
+                .unsupported_messages
+                .entry(h.channel_id)
+                .or_insert(0) += 1;
             return Ok(());
         };
         if self
@@ -204,7 +229,8 @@ impl<S: Sink> Run<S> {
         }
         if self.point_frame.is_none() {
             let n = self.engine.labels.len();
-            let f = self.new_frame(h.log_time, p.stamp_ns as f64 * 1e-9, h.channel_id, n);
+            let mut f = self.new_frame(h.log_time, p.stamp_ns as f64 * 1e-9, h.channel_id, n);
+            f.note = self.point_note.take();
             self.point_frame = Some((p.stamp_ns, f));
             self.summary.input_samples += 1;
         }
@@ -214,6 +240,26 @@ impl<S: Sink> Run<S> {
             *slot = p.point;
         }
         Ok(())
+    }
+
+    /// An undecodable PointStamped message: its stamp is unknown, so it is taken as
+    /// belonging to the frame being collected when logged at that frame's log time (or
+    /// before), else to the next frame; that frame's verdict names the topic and the log
+    /// time (its marker is missing from it).
+    fn undecodable_point(&mut self, h: &MessageHeader, why: &str) {
+        let note = format!(
+            "undecodable: topic {} (geometry_msgs/msg/PointStamped) at log time {:.3} s: {why}",
+            self.topic(h.channel_id),
+            h.log_time as f64 * 1e-9
+        );
+        let slot = match self.point_frame.as_mut() {
+            Some((_, f)) if h.log_time <= f.log_ns => &mut f.note,
+            _ => &mut self.point_note,
+        };
+        // Several in one frame: the first one is named (the count is in the summary).
+        if slot.is_none() {
+            *slot = Some(note);
+        }
     }
 
     fn force_plate(&mut self, h: &MessageHeader, data: &[u8]) {
@@ -228,7 +274,14 @@ impl<S: Sink> Run<S> {
         else {
             return;
         };
-        let target = match self.pending.as_mut() {
+        // The PointStamped frame being collected, else the frame waiting for its plates,
+        // else the next frame (plates logged before their markers).
+        let collecting = self
+            .point_frame
+            .as_mut()
+            .map(|(_, f)| f)
+            .filter(|f| f.log_ns == h.log_time);
+        let target = match collecting.or(self.pending.as_mut()) {
             Some(f) if f.log_ns == h.log_time => &mut f.plates,
             _ => {
                 if self
