@@ -222,3 +222,67 @@ fn trc_and_mot_import_to_the_task_frame_and_assess_one_verdict_per_frame() {
     assert!(cops.iter().all(|x| (x + 0.95).abs() < 1e-9), "{cops:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_mot_without_torque_columns_still_gives_plates_to_assess() {
+    // No `*_torque_*` columns: the imported moment is NaN, written as JSON null; assess
+    // does not use the moment and must still read force and CoP (it dropped every plate
+    // message as undecodable before).
+    let dir = tmp("import-trc-no-torque");
+    let (trc_path, mot_path, out, csv) = (
+        dir.join("walk.trc"),
+        dir.join("walk.mot"),
+        dir.join("walk.mcap"),
+        dir.join("v.csv"),
+    );
+    std::fs::write(&trc_path, trc()).unwrap();
+    let mut mot = String::from(
+        "walk.mot\nendheader\ntime\tground_force_vx\tground_force_vy\tground_force_vz\t\
+         ground_force_px\tground_force_py\tground_force_pz\n",
+    );
+    for k in 0..MOT_ROWS {
+        mot += &format!(
+            "{:.3}\t10\t{}\t0\t0.95\t0\t-0.1\n",
+            k as f64 * 0.005,
+            300 + k
+        );
+    }
+    std::fs::write(&mot_path, mot).unwrap();
+    let o = run(&[
+        "import",
+        trc_path.to_str().unwrap(),
+        "--mot",
+        mot_path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&[
+        "assess",
+        out.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("undecodable force-plate"), "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), N);
+    // One plate, its point (0.95, 0, -0.1) m -> CoP (-0.95, -0.1).
+    let cops: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| Some((r[17].parse().ok()?, r[18].parse().ok()?)))
+        .collect();
+    assert!(!cops.is_empty(), "{text}");
+    assert!(
+        cops.iter()
+            .all(|(x, y)| (x + 0.95).abs() < 1e-9 && (y + 0.1).abs() < 1e-9),
+        "{cops:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

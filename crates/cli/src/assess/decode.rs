@@ -145,12 +145,46 @@ pub fn body_state(kind: &ChannelKind, data: &[u8]) -> Result<BodyState, String> 
     }
 }
 
-/// Decodes a `poise.ForcePlate`.
+/// A vector whose components may be JSON `null` (how serde_json writes NaN).
+#[derive(Deserialize)]
+struct NullableVec3 {
+    x: Option<f64>,
+    y: Option<f64>,
+    z: Option<f64>,
+}
+
+/// `poise.ForcePlate` as read: the moment, which assessment does not use, may be missing
+/// or hold nulls (an imported MOT without torque columns has a NaN moment, written as
+/// null); force and CoP are read as strictly as before.
+#[derive(Deserialize)]
+struct ForceWire {
+    timestamp: Time,
+    plate: u32,
+    force: schema::Vec3,
+    #[serde(default)]
+    moment: Option<NullableVec3>,
+    cop: Option<schema::Vec3>,
+}
+
+/// Decodes a `poise.ForcePlate`; a missing or null moment (component) is NaN.
 ///
 /// # Errors
 /// The JSON error, as text.
 pub fn force(data: &[u8]) -> Result<ForceSample, String> {
-    serde_json::from_slice(data).map_err(|e| e.to_string())
+    let w: ForceWire = serde_json::from_slice(data).map_err(|e| e.to_string())?;
+    let m = w.moment.unwrap_or(NullableVec3 {
+        x: None,
+        y: None,
+        z: None,
+    });
+    let nan = |c: Option<f64>| c.unwrap_or(f64::NAN);
+    Ok(ForceSample {
+        timestamp: w.timestamp,
+        plate: w.plate,
+        force: w.force,
+        moment: schema::Vec3::new(nan(m.x), nan(m.y), nan(m.z)),
+        cop: w.cop,
+    })
 }
 
 /// Decodes a `poise.GaitEvent`.
