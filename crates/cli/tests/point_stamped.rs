@@ -64,10 +64,13 @@ struct Damage {
     bad: Vec<(usize, &'static str)>,
     /// (frame, label): a marker topic declared only from that frame on.
     late: Option<(usize, &'static str)>,
+    /// The plate logged before the markers of its time (else after them).
+    plate_first: bool,
 }
 
-/// A PointStamped log of `n` stamps: per stamp the nine marker messages (topic order),
-/// then the plate, all logged `latency_ns` after the stamp.
+/// A PointStamped log of `n` stamps: per stamp the nine marker messages (topic order)
+/// and the plate (after them, or before with `plate_first`), all logged `latency_ns`
+/// after the stamp.
 fn write_points(path: &std::path::Path, n: usize, latency_ns: u64, d: &Damage) {
     let mut out = McapOut::create(path, Compression::Lz4).unwrap();
     let point_channel = |out: &mut McapOut, label: &str| {
@@ -95,6 +98,10 @@ fn write_points(path: &std::path::Path, n: usize, latency_ns: u64, d: &Damage) {
             channels.push((point_channel(&mut out, label), label));
         }
         let log_ns = stamp_ns(i) + latency_ns;
+        let plate_msg = serde_json::to_vec(&plate(i)).unwrap();
+        if d.plate_first {
+            out.write(force, log_ns, &plate_msg).unwrap();
+        }
         for &(ch, label) in &channels {
             w.start()
                 .header(stamp_ns(i), "world")
@@ -107,8 +114,9 @@ fn write_points(path: &std::path::Path, n: usize, latency_ns: u64, d: &Damage) {
             };
             out.write(ch, log_ns, bytes).unwrap();
         }
-        out.write(force, log_ns, &serde_json::to_vec(&plate(i)).unwrap())
-            .unwrap();
+        if !d.plate_first {
+            out.write(force, log_ns, &plate_msg).unwrap();
+        }
     }
     out.finish().unwrap();
 }
@@ -205,11 +213,15 @@ const REASON: usize = 4;
 fn one_verdict_per_stamp_at_its_log_time_as_marker_frames_give() {
     let dir = tmp("points-count");
     // 1 and 2 stamps: the front end is built at finish / from the first interval.
-    for n in [1, 2, 3, 10, 200] {
+    for (n, plate_first) in [(1, false), (2, false), (3, false), (10, true), (200, false)] {
         let (points, frames) = (dir.join("p.mcap"), dir.join("f.mcap"));
         // Logged 3 ms after the stamp: verdicts at the log time, `t` is the stamp.
         let latency = 3_000_000;
-        write_points(&points, n, latency, &Damage::default());
+        let d = Damage {
+            plate_first,
+            ..Damage::default()
+        };
+        write_points(&points, n, latency, &d);
         write_frames(&frames, n, &LABELS);
         let (p, err) = assess(&points, &dir.join("p.csv"), &[]);
         assert!(
@@ -250,6 +262,7 @@ fn undecodable_messages_and_late_topics_are_named() {
     let d = Damage {
         bad: vec![(20, "LASI"), (30, "LHEE")],
         late: Some((5, "RKNE")),
+        plate_first: false,
     };
     write_points(&log, n, 0, &d);
     let (rows, err) = assess(&log, &csv, &[]);
