@@ -73,7 +73,8 @@ fn input_name(i: Input) -> &'static str {
     }
 }
 
-/// Snake-case reason, with its detail (`missing_marker:left_heel`, `not_finite:com_position`).
+/// Snake-case reason, with its detail (`missing_marker:left heel`: the role's name,
+/// `not_finite:com_position`).
 #[must_use]
 pub fn reason_text(r: Reason) -> Cow<'static, str> {
     match r {

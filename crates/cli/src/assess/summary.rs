@@ -97,8 +97,6 @@ pub struct Summary {
     pub orphan_messages: u64,
     /// PointStamped messages that did not decode.
     pub undecodable_points: u64,
-    /// PointStamped messages on marker topics declared after the first frame.
-    pub late_marker_topics: u64,
     /// Force-plate messages that did not decode.
     pub undecodable_plates: u64,
     /// Event messages that did not decode.
@@ -271,10 +269,6 @@ impl Summary {
         for (what, n) in [
             ("messages on undeclared channels", self.orphan_messages),
             ("undecodable PointStamped messages", self.undecodable_points),
-            (
-                "PointStamped messages on marker topics declared after the first frame",
-                self.late_marker_topics,
-            ),
             ("undecodable force-plate messages", self.undecodable_plates),
             ("undecodable event messages", self.undecodable_events),
         ] {

@@ -35,7 +35,8 @@ pub struct AssessArgs {
     #[arg(long)]
     pub subject: Option<PathBuf>,
     /// Marker set: a preset (any, plug-in-gait, isb, hbm2, opensim, fullbody2009) or a
-    /// TOML file (`preset = "..."` and a [roles] table, e.g. `left_heel = "LHEE"`).
+    /// TOML file (`preset = "..."` and a [roles] table, e.g. `left_heel = "LHEE"` or
+    /// `"left heel" = "LHEE"`).
     #[arg(long, default_value = "any")]
     pub markers: String,
     /// Verdict (and scene) encoding in the output MCAP: cdr (ROS 2 poise/msg/Verdict, ~400
@@ -84,6 +85,14 @@ struct MarkersFile {
     roles: std::collections::BTreeMap<String, String>,
 }
 
+/// A marker role by its name (`left heel`, `right MT1`, …), any case, `_` for a space.
+fn role_by_name(name: &str) -> Option<Role> {
+    let name = name.replace('_', " ");
+    Role::ALL
+        .into_iter()
+        .find(|r| r.name().eq_ignore_ascii_case(&name))
+}
+
 /// A preset by name.
 ///
 /// # Errors
@@ -92,7 +101,7 @@ pub fn preset(name: &str) -> anyhow::Result<Preset> {
     Ok(
         match name.to_ascii_lowercase().replace(['-', '_'], "").as_str() {
             "any" => Preset::Any,
-            "pluginGait" | "plugingait" | "pig" => Preset::PlugInGait,
+            "plugingait" | "pig" => Preset::PlugInGait,
             "isb" => Preset::Isb,
             "hbm2" => Preset::Hbm2,
             "opensim" => Preset::OpenSim,
@@ -117,16 +126,13 @@ fn markers(arg: &str) -> anyhow::Result<(Preset, Vec<(Role, String)>)> {
     let p = preset(file.preset.as_deref().unwrap_or("any"))?;
     let mut roles = Vec::new();
     for (name, label) in file.roles {
-        let role = Role::ALL
-            .into_iter()
-            .find(|r| r.name().eq_ignore_ascii_case(&name))
-            .with_context(|| {
-                let names: Vec<&str> = Role::ALL.iter().map(|r| r.name()).collect();
-                format!(
-                    "--markers {arg}: unknown role `{name}`; roles are {}",
-                    names.join(", ")
-                )
-            })?;
+        let role = role_by_name(&name).with_context(|| {
+            let names: Vec<&str> = Role::ALL.iter().map(|r| r.name()).collect();
+            format!(
+                "--markers {arg}: unknown role `{name}`; roles are {}",
+                names.join(", ")
+            )
+        })?;
         roles.push((role, label));
     }
     Ok((p, roles))
@@ -272,4 +278,18 @@ pub fn assess(args: &AssessArgs) -> anyhow::Result<u8> {
         return Ok(EXIT_NOTHING_ASSESSABLE);
     }
     Ok(EXIT_OK)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Role, role_by_name};
+
+    #[test]
+    fn roles_by_name_with_spaces_or_underscores() {
+        assert_eq!(role_by_name("left heel"), Some(Role::LeftHeel));
+        assert_eq!(role_by_name("left_heel"), Some(Role::LeftHeel));
+        assert_eq!(role_by_name("RIGHT_mt1"), Some(Role::RightMt1));
+        assert_eq!(role_by_name("sacrum"), Some(Role::Sacrum));
+        assert_eq!(role_by_name("left knee"), None);
+    }
 }

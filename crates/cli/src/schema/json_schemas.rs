@@ -90,14 +90,14 @@ pub const FORCE_SCHEMA: &str = concat!(
     r##"{
   "$schema": "https://json-schema.org/draft/2020-12/schema",
   "title": "poise.ForcePlate",
-  "description": "One force-plate sample: ground reaction force (N) and centre of pressure (m) in the task-space frame; moment (N m) about the plate origin in plate axes, as recorded.",
+  "description": "One force-plate sample: ground reaction force (N) and centre of pressure (m) in the task-space frame; moment (N m) about the plate origin in plate axes, as recorded (null or absent when not recorded, e.g. a MOT without torque columns; poise uses only force and CoP).",
   "type": "object",
-  "required": ["timestamp", "plate", "force", "moment", "cop"],
+  "required": ["timestamp", "plate", "force", "cop"],
   "properties": {
     "timestamp": {"$ref": "#/$defs/time"},
     "plate": {"type": "integer", "minimum": 1},
     "force": {"$ref": "#/$defs/vec3"},
-    "moment": {"$ref": "#/$defs/vec3"},
+    "moment": {"$ref": "#/$defs/vec3_or_null"},
     "cop": {"$ref": "#/$defs/vec3_or_null"}
   },
   "##,
