@@ -71,7 +71,9 @@ const LOADED: f64 = 20.0;
 /// trials start 0.05 s before an annotated foot strike (test_small 0.01 s before a foot
 /// off), and Zeni's heel maximum comes ~33 ms before the annotation (its median signed
 /// error), in the first two frames: the signal starts at or just past it, so it is no
-/// local maximum the picker can confirm.
+/// local maximum the picker can confirm. (Before d126bef the picker took the first
+/// frame for a maximum: these 5 foot strikes were "hit" 50 ms early at t = 0, and the
+/// other foot got a strike at t = 0 too, outside the annotated span.)
 const EDGE_START: f64 = 0.1;
 
 /// Annotations this near the last frame (s) are out of reach: a causal detector confirms
