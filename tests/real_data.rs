@@ -254,8 +254,21 @@ fn every_recording_end_to_end() {
                 || (t.frames.len() == 1 && v.reason == Reason::NoVelocity);
             assert!(ok, "{}: invalid for {:?} at t={}", t.name, v.reason, v.t);
         }
+        // Each detector's documented delay bound, checked at every frame: heel/toe
+        // confirm_time plus one frame, Zeni max_delay, force max_delay plus one frame.
+        let st = FrontEndSettings::default();
+        let frame = 1.0 / t.rate;
         for e in &r.events {
-            DELAYS.with(|d| d.borrow_mut().push((e.detector, e.detected_at - e.t)));
+            let delay = e.detected_at - e.t;
+            DELAYS.with(|d| d.borrow_mut().push((e.detector, delay)));
+            let bound = match e.detector {
+                Detector::HeelToe => st.heel_toe.confirm_time + frame,
+                Detector::Zeni => st.zeni.max_delay,
+                Detector::Force => st.force.max_delay + frame,
+            };
+            if !(0.0..=bound + 1e-9).contains(&delay) {
+                failures.push(format!("{}: {e:?}: delay {delay} s > {bound} s", t.name));
+            }
         }
         let unrec = r
             .verdicts
