@@ -4,14 +4,9 @@
 //! and the growth of the MCAP writer's per-chunk index lists (its chunk buffer and
 //! message indexes are reused from chunk to chunk): under one allocation per 100 samples.
 //!
-//! A counting global allocator: this file is its own test binary; only the test's own
-//! thread is counted (the harness allocates on its main thread meanwhile).
-#![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; test-only
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicU64, Ordering};
-
+//! A counting global allocator (poise-alloc-count): this file is its own test binary;
+//! only the test's own thread is counted (the harness allocates on its main thread
+//! meanwhile).
 use poise::{Assessor, AssessorSettings, Sample, Subject, Verdict};
 use poise_cli::assess::scene::SceneWriter;
 use poise_cli::assess::{OutputSettings, Outputs, Sink};
@@ -22,48 +17,12 @@ use poise_cli::verdict::{
     VerdictEncoding, VerdictMsg, encode_cdr, encode_verdict_cdr, write_json, write_reason,
 };
 
-struct Counting;
-
-static ALLOCS: AtomicU64 = AtomicU64::new(0);
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-    }
-}
-
-// SAFETY: forwards to the system allocator; only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
+static ALLOCATOR: poise_alloc_count::CountingAllocator = poise_alloc_count::CountingAllocator;
 
 /// Allocations made by this thread while `f` runs.
 fn allocs_in(f: impl FnOnce()) -> u64 {
-    let before = ALLOCS.load(Ordering::Relaxed);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCS.load(Ordering::Relaxed) - before
+    poise_alloc_count::allocations_in(f).1
 }
 
 /// Walking samples (a step-required mix: the FPE runs) and their verdicts.

@@ -1,63 +1,14 @@
 //! Zero allocations per preview step after set-up (counting global allocator, its own
 //! test binary, counting only the measuring thread).
 
-use core::alloc::{GlobalAlloc, Layout};
-use core::cell::Cell;
-use core::sync::atomic::{AtomicUsize, Ordering};
-use std::alloc::System;
-
 use nalgebra::Vector2;
 use poise_zmp::{
     FootPose, FootstepPlan, GaitTiming, Omega0, PreviewController, PreviewSettings, Side,
     SoleRectangle, capture_point, straight_walk,
 };
 
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // Only the measuring thread is counted: the harness's main thread allocates while it
-    // waits (output capture, the "running for over 60 seconds" notice on a loaded
-    // machine), which is not the per-sample path.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-/// Allocations made by this thread while `f` runs.
-fn allocations_in<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    let before = ALLOCS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    let out = f();
-    COUNTING.with(|c| c.set(false));
-    (out, ALLOCS.load(Ordering::SeqCst) - before)
-}
-
-// SAFETY: forwards to the system allocator; only counts calls.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: poise_alloc_count::CountingAllocator = poise_alloc_count::CountingAllocator;
 
 #[test]
 fn preview_step_and_margins_allocate_nothing() {
@@ -71,7 +22,7 @@ fn preview_step_and_margins_allocate_nothing() {
     let sole = SoleRectangle::default();
     let w = Omega0::new(s.z_c, s.g).unwrap();
     let n = plan.sample_count(s.dt).unwrap();
-    let (worst, allocs) = allocations_in(|| {
+    let (worst, allocs) = poise_alloc_count::allocations_in(|| {
         let mut worst = f64::INFINITY;
         for k in 0..n {
             let out = ctl.step(stream.next().unwrap_or_default()).unwrap();
@@ -90,6 +41,6 @@ fn preview_step_and_margins_allocate_nothing() {
     assert!(worst.is_finite());
     assert_eq!(allocs, 0, "allocations during {n} steps");
     // The counter sees this thread's allocations.
-    let (v, allocs) = allocations_in(|| vec![0u8; 10]);
+    let (v, allocs) = poise_alloc_count::allocations_in(|| vec![0u8; 10]);
     assert!(allocs > 0 && v.len() == 10);
 }
