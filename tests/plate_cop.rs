@@ -81,13 +81,7 @@ fn plate_cop_inside_the_support_polygon_during_stance() {
             (0usize, 0usize, 0usize, 0usize, 0usize);
         let mut worst = f64::INFINITY;
         for (s, v) in &rows {
-            let on_plates: f64 = s
-                .plates
-                .iter()
-                .flatten()
-                .map(|p| p.force.z)
-                .filter(|f| *f > 20.0)
-                .sum();
+            let on_plates = common::plate_load(s);
             if v.class == VerdictClass::InvalidInput || on_plates < 0.8 * weight {
                 continue;
             }

@@ -356,13 +356,7 @@ fn every_recording_end_to_end() {
         let (mut ex, mut ey, mut inside_poly, mut inside_bos, mut stance) =
             (Vec::new(), Vec::new(), 0, 0, 0);
         for (s, v) in r.samples.iter().zip(&r.verdicts) {
-            let fz: f64 = s
-                .plates
-                .iter()
-                .flatten()
-                .map(|p| p.force.z)
-                .filter(|f| *f > 20.0)
-                .sum();
+            let fz = common::plate_load(s);
             if v.class == VerdictClass::InvalidInput || fz < 0.8 * weight || !v.cop[0].is_finite() {
                 continue;
             }

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Vector2, Vector3};
-use poise::{MAX_PLATES, MarkerMap, PlateSample, Preset, Role, SubjectRecord};
+use poise::{MAX_PLATES, MarkerMap, PlateSample, Preset, Role, Sample, SubjectRecord};
 
 pub struct Trial {
     pub path: PathBuf,
@@ -25,6 +25,17 @@ pub struct Trial {
     pub subject: SubjectRecord,
     /// lab → TS rotation.
     pub rot: Matrix3<f64>,
+}
+
+/// Vertical force (N) on the plates of `s` loaded above 20 N: how much of the body is
+/// "on the plates" for the stance checks.
+pub fn plate_load(s: &Sample) -> f64 {
+    s.plates
+        .iter()
+        .flatten()
+        .map(|p| p.force.z)
+        .filter(|f| *f > 20.0)
+        .sum()
 }
 
 pub fn data_dir() -> Option<PathBuf> {
