@@ -415,6 +415,7 @@ pub(crate) fn write_mcap(
                 timestamp: Time::from_seconds(t),
                 label,
                 context,
+                detector: None,
             });
         }
     }

@@ -13,7 +13,7 @@ use super::engine::Sink;
 use super::scene::{self, SceneWriter};
 use super::summary::{Summary, detector_name};
 use crate::mcap_io::{AtomicFile, Compression, McapOut};
-use crate::schema::{self, Time};
+use crate::schema::{self, GaitEventMsg, Time};
 use crate::verdict::{
     VerdictEncoding, VerdictMsg, append_verdict_cdr, class_name, phase_name, write_json,
     write_reason, write_substitutions,
@@ -349,11 +349,11 @@ impl Sink for Outputs {
     fn event(&mut self, e: &GaitEvent) -> anyhow::Result<()> {
         self.summary.event(e);
         if let Some(m) = self.mcap.as_mut() {
-            let msg = DetectedEventMsg {
+            let msg = GaitEventMsg {
                 timestamp: Time::from_seconds(e.t),
                 label: format!("{:?}", e.kind),
                 context: format!("{:?}", e.side),
-                detector: detector_name(e.detector),
+                detector: Some(detector_name(e.detector).to_owned()),
             };
             m.out.write(
                 m.events,
@@ -363,17 +363,6 @@ impl Sink for Outputs {
         }
         Ok(())
     }
-}
-
-/// A `poise.GaitEvent` on `/poise/events`: the recorded-event fields plus the detector
-/// that found it (each of the three reports every step, so a reader keeps one).
-#[derive(serde::Serialize)]
-struct DetectedEventMsg {
-    timestamp: Time,
-    label: String,
-    context: String,
-    /// `heel_toe`, `zeni` or `force`.
-    detector: &'static str,
 }
 
 /// Quotes a CSV field when it holds a comma or a quote.

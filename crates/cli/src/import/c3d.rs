@@ -136,6 +136,7 @@ fn events(bytes: &[u8]) -> Vec<GaitEventMsg> {
             ),
             label: labels.get(i).cloned().unwrap_or_default(),
             context: contexts.get(i).cloned().unwrap_or_default(),
+            detector: None,
         })
         .collect();
     out.sort_by_key(|e| e.timestamp);

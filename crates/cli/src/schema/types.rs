@@ -117,7 +117,8 @@ pub struct BodyState {
     pub right: FootState,
 }
 
-/// `poise.GaitEvent`: an event marked in the recording (heel strike, toe off...).
+/// `poise.GaitEvent`: an event marked in the recording (heel strike, toe off...), or
+/// one `poise assess` detected.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
 pub struct GaitEventMsg {
     /// Time of the event.
@@ -126,6 +127,10 @@ pub struct GaitEventMsg {
     pub label: String,
     /// Side as recorded (`Left`, `Right`, or empty).
     pub context: String,
+    /// The detector that found it (`heel_toe`, `zeni` or `force`); absent for an event
+    /// marked in the recording (each detector reports every step, so a reader keeps one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub detector: Option<String>,
 }
 
 /// `poise.ForcePlate`: one force-plate sample, task-space frame.
